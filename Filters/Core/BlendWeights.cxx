@@ -1,0 +1,186 @@
+#include "BlendWeights.h"
+
+#include <numeric>
+#include <sstream>
+
+namespace mdcore
+{
+namespace
+{
+int find_root(std::vector<int>& parent, int x)
+{
+  while (parent[x] != x)
+  {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+} // namespace
+
+Report blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const Eigen::Ref<const Eigen::VectorXd>& bending,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  Weights& W,
+  const ProgressFunction& progress)
+{
+  Report report;
+  const auto active = [&](int f) { return activeFace.empty() || activeFace[f] != 0; };
+  const auto label = [&](int f) { return faceLabel.empty() ? static_cast<long long>(f) : faceLabel[f]; };
+
+  W = Weights::Zero(numFaces, numAnchors);
+  std::vector<int> freeIndex(numFaces, -1);
+  int numFree = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    if (!active(f))
+    {
+      continue;
+    }
+    if (anchorOfFace[f] >= 0)
+    {
+      W(f, anchorOfFace[f]) = 1.0;
+    }
+    else
+    {
+      freeIndex[f] = numFree++;
+    }
+  }
+  if (numFree == 0)
+  {
+    return report;
+  }
+
+  // Components of free faces; a component is solvable iff a dual edge links it to an anchor.
+  std::vector<int> parent(numFree);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> touchesAnchor(numFree, 0);
+  for (const DualEdge& e : duals)
+  {
+    const int f0 = e.face[0], f1 = e.face[1];
+    if (!active(f0) || !active(f1))
+    {
+      continue;
+    }
+    const int i0 = freeIndex[f0], i1 = freeIndex[f1];
+    if (i0 >= 0 && i1 >= 0)
+    {
+      parent[find_root(parent, i0)] = find_root(parent, i1);
+    }
+    else if (i0 >= 0 || i1 >= 0)
+    {
+      touchesAnchor[i0 >= 0 ? i0 : i1] = 1;
+    }
+  }
+  std::vector<char> rootAnchored(numFree, 0);
+  for (int i = 0; i < numFree; ++i)
+  {
+    if (touchesAnchor[i])
+    {
+      rootAnchored[find_root(parent, i)] = 1;
+    }
+  }
+  // Renumber: unknowns are the free faces of anchored components.
+  std::vector<int> unknown(numFree, -1);
+  std::vector<int> unanchoredSize(numFree, 0), unanchoredFirst(numFree, -1);
+  int numUnknowns = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    const int i = freeIndex[f];
+    if (i < 0)
+    {
+      continue;
+    }
+    const int root = find_root(parent, i);
+    if (rootAnchored[root])
+    {
+      unknown[i] = numUnknowns++;
+    }
+    else
+    {
+      if (unanchoredSize[root]++ == 0)
+      {
+        unanchoredFirst[root] = f;
+      }
+    }
+  }
+  for (int r = 0; r < numFree; ++r)
+  {
+    if (unanchoredSize[r] > 0)
+    {
+      std::ostringstream msg;
+      msg << "a dual-graph component of " << unanchoredSize[r] << " faces (first cell " << label(unanchoredFirst[r])
+          << ") has no anchor: its faces keep the identity transform";
+      report.warnings.push_back(msg.str());
+    }
+  }
+  if (numUnknowns == 0)
+  {
+    return report;
+  }
+
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(duals.size() * 3);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
+  for (size_t d = 0; d < duals.size(); ++d)
+  {
+    const DualEdge& e = duals[d];
+    const int f0 = e.face[0], f1 = e.face[1];
+    if (!active(f0) || !active(f1))
+    {
+      continue;
+    }
+    const int i0 = freeIndex[f0] >= 0 ? unknown[freeIndex[f0]] : -1;
+    const int i1 = freeIndex[f1] >= 0 ? unknown[freeIndex[f1]] : -1;
+    const double w = bending[static_cast<Eigen::Index>(d)];
+    if (i0 >= 0 && i1 >= 0)
+    {
+      triplets.emplace_back(i0, i0, w);
+      triplets.emplace_back(i1, i1, w);
+      triplets.emplace_back(std::max(i0, i1), std::min(i0, i1), -w);
+    }
+    else if (i0 >= 0)
+    {
+      triplets.emplace_back(i0, i0, w);
+      rhs(i0, anchorOfFace[f1]) += w;
+    }
+    else if (i1 >= 0)
+    {
+      triplets.emplace_back(i1, i1, w);
+      rhs(i1, anchorOfFace[f0]) += w;
+    }
+  }
+  SparseMatrix L(numUnknowns, numUnknowns);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  triplets = {};
+  if (progress && !progress(0.2))
+  {
+    report.aborted = true;
+    return report.fail("aborted");
+  }
+  SparseSPDSolver solver;
+  if (!solver.factorize(L))
+  {
+    return report.fail("blend-weight Laplacian: " + solver.error());
+  }
+  if (progress && !progress(0.7))
+  {
+    report.aborted = true;
+    return report.fail("aborted");
+  }
+  solver.solve(rhs);
+  for (int f = 0; f < numFaces; ++f)
+  {
+    const int i = freeIndex[f];
+    if (i >= 0 && unknown[i] >= 0)
+    {
+      W.row(f) = rhs.row(unknown[i]);
+    }
+  }
+  return report;
+}
+} // namespace mdcore

@@ -1,0 +1,32 @@
+// Step 1 (DESIGN.md section 3): bending-weighted harmonic blending weights on the dual graph.
+#pragma once
+
+#include "DualGraph.h"
+#include "SparseSPDSolver.h"
+
+namespace mdcore
+{
+/// Inputs:
+///   numFaces      #F
+///   duals         dual edges of the mesh
+///   bending       #duals stiffness phi_ij > 0
+///   anchorOfFace  #F, -1 for a free face, else its anchor in [0, numAnchors)
+///   numAnchors    k >= 1
+///   activeFace    #F flags (region of interest), or empty for all faces
+///   faceLabel     #F ids used in messages (e.g. VTK cell ids), or empty for face indices
+/// Output:
+///   W             #F by k: row i = omega_i. One-hot on anchor faces, barycentric on free
+///                 faces, all zero on faces of a component with no anchor (identity), and
+///                 on inactive faces.
+/// Dual edges with both faces in anchors, or with an inactive face, are left out.
+/// Returns warnings for components without an anchor; fails if the factorization fails.
+Report blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const Eigen::Ref<const Eigen::VectorXd>& bending,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  Weights& W,
+  const ProgressFunction& progress = {});
+} // namespace mdcore

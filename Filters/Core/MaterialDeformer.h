@@ -1,0 +1,104 @@
+// The isotropic material-aware deformation of DESIGN.md sections 3-4 as a
+// precompute/solve pair: prepare() factors both systems once per anchor selection,
+// deform() is a blend plus back-substitution.
+#pragma once
+
+#include "BlendWeights.h"
+#include "Transforms.h"
+
+namespace mdcore
+{
+/// Everything a factorization depends on (DESIGN.md section 4).
+struct DeformProblem
+{
+  Points rest;                      ///< #V by 3 rest positions
+  Faces faces;                      ///< #F by 3 triangles
+  std::vector<DualEdge> duals;      ///< dual_edges(faces, #V)
+  Eigen::VectorXd shear;            ///< #F, psi_i > 0
+  Eigen::VectorXd bending;          ///< #duals, phi_ij > 0
+  Eigen::VectorXi anchorOfFace;     ///< #F, -1 free, else anchor index in [0, numAnchors)
+  int numAnchors = 0;               ///< k >= 1
+  std::vector<char> pinned;         ///< k flags: the anchor's points are fixed
+  std::vector<char> region;         ///< #F flags (region of interest), or empty for all faces
+  std::vector<long long> faceLabel; ///< #F ids used in messages (VTK cell ids), or empty
+};
+
+/// Counters that make cache behaviour observable.
+struct DeformerStatistics
+{
+  int factorizations = 0; ///< successful prepare() calls (each factors two matrices)
+  int solves = 0;         ///< deform() calls
+  Eigen::Index freePoints = 0;
+  Eigen::Index freeFaces = 0;
+  Eigen::Index factorNonZeros = 0; ///< of the position system's L
+  int degenerateFaces = 0;
+};
+
+class MaterialDeformer
+{
+public:
+  MaterialDeformer() = default;
+
+  /// Validates the problem, computes the blend weights and factors the position system.
+  /// On failure the deformer is left unprepared and the report names the culprit.
+  Report prepare(DeformProblem problem, const ProgressFunction& progress = {});
+
+  /// transforms: k anchor transforms (validated). out: #V by 3 deformed positions.
+  /// Reuses the factorizations; fails only on invalid transforms.
+  Report deform(const std::vector<AnchorTransform>& transforms, Points& out);
+
+  /// Like deform, from already blended per-face transforms (#F log transforms) and explicit
+  /// targets for the pinned anchors' transforms; the core of deform() and of drag solves.
+  void solve_positions(const std::vector<LogTransform>& faceLog,
+    const std::vector<AnchorTransform>& transforms,
+    Points& out);
+
+  /// Per-face log transforms blended from the anchors' (DESIGN.md section 3).
+  void blend(const std::vector<LogTransform>& anchorLog, std::vector<LogTransform>& faceLog) const;
+
+  bool prepared() const { return this->IsPrepared; }
+  const DeformProblem& problem() const { return this->Problem; }
+  const Weights& weights() const { return this->W; }
+  const DeformerStatistics& statistics() const { return this->Stats; }
+  /// Rest centroid c_a of each anchor (mean of its distinct points).
+  const std::vector<Eigen::Vector3d>& anchorCentroids() const { return this->AnchorCentroid; }
+  /// Faces left out of step 2 (area <= 1e-14 diagonal^2).
+  const std::vector<char>& degenerate() const { return this->Degenerate; }
+
+private:
+  DeformProblem Problem;
+  bool IsPrepared = false;
+  DeformerStatistics Stats;
+  Weights W;
+  std::vector<Eigen::Vector3d> AnchorCentroid;
+  std::vector<char> Degenerate;
+
+  // Step 2: per energy face, its points and psi-scaled hat gradients g1, g2 (rows of E+).
+  std::vector<int> EnergyFace;
+  std::vector<Eigen::Matrix<double, 2, 3>> Gradient;
+  std::vector<int> Unknown;   ///< #V: index among free points, or -1
+  std::vector<int> FreePoint; ///< free point ids in unknown order
+  enum class Fix : char
+  {
+    Unused, ///< in no active face: keeps its rest position
+    Free,
+    Rest, ///< region boundary, unanchored component, gauge point
+    Pinned
+  };
+  std::vector<Fix> PointFix;
+  std::vector<int> FixedPoint; ///< fixed point ids in column order of LFixed
+  SparseMatrix LFixed;         ///< free rows by fixed columns of the normal matrix
+  // Pinned points: CSR of the pinned anchors that own each pinned point.
+  std::vector<int> PinnedPoint, PinnedStart, PinnedAnchor;
+  // Translation gauge per component without a fixed point.
+  struct Gauge
+  {
+    std::vector<int> points;       ///< every point of the component
+    std::vector<int> anchorPoints; ///< the lowest-numbered anchor's points in it
+    Eigen::Vector3d restCentroid;
+  };
+  std::vector<Gauge> Gauges;
+  SparseSPDSolver Solver;
+  Points Rhs;
+};
+} // namespace mdcore

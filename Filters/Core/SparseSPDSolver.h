@@ -1,0 +1,55 @@
+// The one solver seam: sparse symmetric positive definite factorization + back-substitution.
+#pragma once
+
+#include "MeshTypes.h"
+
+#include <memory>
+
+namespace mdcore
+{
+/// Factor A = P^T L D L^T P once, then solve for many right-hand sides.
+/// The default backend is Eigen's SimplicialLDLT (AMD ordering) with a fused 3-column
+/// back-substitution: x, y and z travel through the factor together in one pass, which is
+/// what makes an interactive update cheap. CHOLMOD (supernodal) is available when the
+/// core was built with SuiteSparse; the benchmark compares them.
+class SparseSPDSolver
+{
+public:
+  enum class Backend
+  {
+    SimplicialLDLT,
+    Cholmod
+  };
+
+  explicit SparseSPDSolver(Backend backend = Backend::SimplicialLDLT);
+  ~SparseSPDSolver();
+  SparseSPDSolver(SparseSPDSolver&&) noexcept;
+  SparseSPDSolver& operator=(SparseSPDSolver&&) noexcept;
+
+  /// True if this build has the backend.
+  static bool available(Backend backend);
+
+  /// A: n by n symmetric (the lower triangle is read). Returns false if A is not positive
+  /// definite (numerically); error() then says so.
+  bool factorize(const SparseMatrix& A);
+
+  /// In place: B (n by 3, row-major) <- A^-1 B, the three columns in one pass.
+  void solve3(Eigen::Ref<Points> B) const;
+
+  /// In place: B (n by k) <- A^-1 B, any number of columns.
+  void solve(Eigen::MatrixXd& B) const;
+
+  Eigen::Index size() const { return this->Size; }
+  /// Non-zeros of the factor L (fill-in), for the benchmark's memory column.
+  Eigen::Index factorNonZeros() const;
+  const std::string& error() const { return this->Error; }
+  Backend backend() const { return this->Kind; }
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> P;
+  Backend Kind;
+  Eigen::Index Size = 0;
+  std::string Error;
+};
+} // namespace mdcore

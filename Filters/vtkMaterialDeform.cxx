@@ -1,0 +1,889 @@
+#include "vtkMaterialDeform.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkExtractSelection.h"
+#include "vtkIdList.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkPolygon.h"
+#include "vtkSelection.h"
+#include "vtkSelectionNode.h"
+#include "vtkSmartPointer.h"
+
+#include "MaterialDeformer.h"
+#include "Stiffness.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <tuple>
+
+vtkStandardNewMacro(vtkMaterialDeform);
+
+namespace
+{
+constexpr int ShearArrayIndex = 0;
+constexpr int BendingArrayIndex = 1;
+
+template<typename... Parts>
+std::string Cat(const Parts&... parts)
+{
+  std::ostringstream s;
+  (s << ... << parts);
+  return s.str();
+}
+
+/// The input's triangles: internal triangulation of polygons and strips, with the input
+/// cell id of every triangle.
+struct Triangulation
+{
+  mdcore::Faces faces;
+  std::vector<vtkIdType> cellOfTriangle;
+  vtkIdType numTriangulated = 0; // non-triangle cells that were split
+  vtkIdType firstTriangulated = -1;
+  bool allTriangles = true;
+};
+
+Triangulation Triangulate(vtkPolyData* input)
+{
+  Triangulation t;
+  std::vector<int> tri;
+  tri.reserve(static_cast<size_t>(input->GetNumberOfPolys()) * 3);
+  const vtkIdType polyOffset = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  vtkIdType cellId = polyOffset;
+  vtkNew<vtkIdList> triIds;
+  vtkNew<vtkPolygon> polygon;
+  const auto noteSplit = [&](vtkIdType id)
+  {
+    if (t.numTriangulated++ == 0)
+    {
+      t.firstTriangulated = id;
+    }
+    t.allTriangles = false;
+  };
+  {
+    auto it = vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++cellId)
+    {
+      vtkIdType npts;
+      const vtkIdType* pts;
+      it->GetCurrentCell(npts, pts);
+      if (npts == 3)
+      {
+        tri.insert(tri.end(), { int(pts[0]), int(pts[1]), int(pts[2]) });
+        t.cellOfTriangle.push_back(cellId);
+        continue;
+      }
+      if (npts < 3)
+      {
+        continue; // not a surface cell
+      }
+      noteSplit(cellId);
+      if (npts == 4)
+      {
+        tri.insert(tri.end(), { int(pts[0]), int(pts[1]), int(pts[2]), int(pts[0]), int(pts[2]), int(pts[3]) });
+        t.cellOfTriangle.insert(t.cellOfTriangle.end(), 2, cellId);
+        continue;
+      }
+      polygon->Initialize(static_cast<int>(npts), const_cast<vtkIdType*>(pts), input->GetPoints());
+      triIds->Reset();
+      polygon->Triangulate(triIds);
+      for (vtkIdType j = 0; j + 2 < triIds->GetNumberOfIds(); j += 3)
+      {
+        tri.insert(
+          tri.end(), { int(pts[triIds->GetId(j)]), int(pts[triIds->GetId(j + 1)]), int(pts[triIds->GetId(j + 2)]) });
+        t.cellOfTriangle.push_back(cellId);
+      }
+    }
+  }
+  {
+    auto it = vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++cellId)
+    {
+      vtkIdType npts;
+      const vtkIdType* pts;
+      it->GetCurrentCell(npts, pts);
+      noteSplit(cellId);
+      for (vtkIdType j = 0; j + 2 < npts; ++j)
+      {
+        // Alternate the winding so every triangle keeps the strip's orientation.
+        const bool odd = (j % 2) != 0;
+        tri.insert(tri.end(), { int(pts[j]), int(pts[odd ? j + 2 : j + 1]), int(pts[odd ? j + 1 : j + 2]) });
+        t.cellOfTriangle.push_back(cellId);
+      }
+    }
+  }
+  t.faces = Eigen::Map<const mdcore::Faces>(tri.data(), static_cast<Eigen::Index>(tri.size() / 3), 3);
+  return t;
+}
+
+/// Per input cell flags of one selection node (a point selection selects the faces whose
+/// three points are all selected).
+bool SelectedTriangles(vtkPolyData* input,
+  vtkSelectionNode* node,
+  const Triangulation& tris,
+  std::vector<char>& selected,
+  std::string& error)
+{
+  vtkNew<vtkSelection> single;
+  single->AddNode(node);
+  vtkNew<vtkPolyData> shallow;
+  shallow->ShallowCopy(input);
+  vtkNew<vtkExtractSelection> extract;
+  extract->SetInputData(0, shallow);
+  extract->SetInputData(1, single);
+  extract->PreserveTopologyOn();
+  extract->Update();
+  vtkDataSet* marked = vtkDataSet::SafeDownCast(extract->GetOutputDataObject(0));
+  const size_t m = tris.cellOfTriangle.size();
+  selected.assign(m, 0);
+  if (!marked)
+  {
+    error = "the selection could not be applied to the input";
+    return false;
+  }
+  vtkDataArray* cells = marked->GetCellData()->GetArray("vtkInsidedness");
+  vtkDataArray* points = marked->GetPointData()->GetArray("vtkInsidedness");
+  if (points && (node->GetFieldType() == vtkSelectionNode::POINT || !cells))
+  {
+    for (size_t f = 0; f < m; ++f)
+    {
+      selected[f] = points->GetTuple1(tris.faces(f, 0)) > 0 && points->GetTuple1(tris.faces(f, 1)) > 0 &&
+                        points->GetTuple1(tris.faces(f, 2)) > 0
+                      ? 1
+                      : 0;
+    }
+    return true;
+  }
+  if (cells)
+  {
+    for (size_t f = 0; f < m; ++f)
+    {
+      selected[f] = cells->GetTuple1(tris.cellOfTriangle[f]) > 0 ? 1 : 0;
+    }
+    return true;
+  }
+  // Nothing marked means nothing selected (e.g. a selection of ids beyond the mesh).
+  return true;
+}
+
+bool IsIntegerType(int type)
+{
+  switch (type)
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SHORT:
+    case VTK_UNSIGNED_SHORT:
+    case VTK_INT:
+    case VTK_UNSIGNED_INT:
+    case VTK_LONG:
+    case VTK_UNSIGNED_LONG:
+    case VTK_LONG_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
+    case VTK_ID_TYPE:
+      return true;
+    default:
+      return false;
+  }
+}
+
+int FindRoot(std::vector<int>& parent, int x)
+{
+  while (parent[x] != x)
+  {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+std::string AssociationName(int association)
+{
+  return association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? "point data" : "cell data";
+}
+} // namespace
+
+struct vtkMaterialDeform::Internals
+{
+  struct Key
+  {
+    vtkPolyData* input = nullptr;
+    vtkMTimeType inputTime = 0;
+    vtkSelection* selection = nullptr;
+    vtkMTimeType selectionTime = 0;
+    std::string anchorArray, shearName, bendingName;
+    int shearAssociation = -1, bendingAssociation = -1;
+    std::vector<int> pinned;
+
+    auto tie() const
+    {
+      return std::tie(input,
+        inputTime,
+        selection,
+        selectionTime,
+        anchorArray,
+        shearName,
+        bendingName,
+        shearAssociation,
+        bendingAssociation,
+        pinned);
+    }
+    bool operator==(const Key& o) const { return this->tie() == o.tie(); }
+  };
+  Key key;
+  bool valid = false;
+  mdcore::MaterialDeformer deformer;
+  Triangulation tris;
+  int numAnchors = 0;
+  std::vector<std::string> prepareWarnings;
+};
+
+vtkMaterialDeform::vtkMaterialDeform()
+  : Internal(new Internals)
+{
+  this->SetNumberOfInputPorts(2);
+  this->SetAnchorIdArray("AnchorId");
+  this->SetInputArrayToProcess(ShearArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
+  this->SetInputArrayToProcess(BendingArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
+}
+
+vtkMaterialDeform::~vtkMaterialDeform()
+{
+  this->SetAnchorIdArray(nullptr);
+}
+
+int vtkMaterialDeform::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+    return 1;
+  }
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkSelection");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
+  return 0;
+}
+
+// ---- property setters (called by the proxy as clean, set-number, then per-index set)
+void vtkMaterialDeform::SetNumberOfAnchorRotations(int n)
+{
+  this->Rotations.resize(static_cast<size_t>(std::max(n, 0)) * 4, 0.0);
+  this->Modified();
+}
+void vtkMaterialDeform::SetAnchorRotation(int anchor, double x, double y, double z, double angleDegrees)
+{
+  if (anchor < 0)
+  {
+    vtkErrorMacro("SetAnchorRotation: negative anchor index " << anchor);
+    return;
+  }
+  if (static_cast<size_t>(anchor) * 4 >= this->Rotations.size())
+  {
+    // Grow, filling identity (axis z, angle 0) for anchors in between.
+    while (this->Rotations.size() < static_cast<size_t>(anchor + 1) * 4)
+    {
+      this->Rotations.insert(this->Rotations.end(), { 0.0, 0.0, 1.0, 0.0 });
+    }
+  }
+  std::copy_n(std::begin({ x, y, z, angleDegrees }), 4, this->Rotations.begin() + 4 * anchor);
+  this->Modified();
+}
+void vtkMaterialDeform::RemoveAllAnchorRotations()
+{
+  this->Rotations.clear();
+  this->Modified();
+}
+void vtkMaterialDeform::SetNumberOfAnchorScales(int n)
+{
+  this->Scales.resize(static_cast<size_t>(std::max(n, 0)), 1.0);
+  this->Modified();
+}
+void vtkMaterialDeform::SetAnchorScale(int anchor, double scale)
+{
+  if (anchor < 0)
+  {
+    vtkErrorMacro("SetAnchorScale: negative anchor index " << anchor);
+    return;
+  }
+  if (static_cast<size_t>(anchor) >= this->Scales.size())
+  {
+    this->Scales.resize(static_cast<size_t>(anchor) + 1, 1.0);
+  }
+  this->Scales[anchor] = scale;
+  this->Modified();
+}
+void vtkMaterialDeform::RemoveAllAnchorScales()
+{
+  this->Scales.clear();
+  this->Modified();
+}
+void vtkMaterialDeform::SetNumberOfAnchorTranslations(int n)
+{
+  this->Translations.resize(static_cast<size_t>(std::max(n, 0)) * 3, 0.0);
+  this->Modified();
+}
+void vtkMaterialDeform::SetAnchorTranslation(int anchor, double x, double y, double z)
+{
+  if (anchor < 0)
+  {
+    vtkErrorMacro("SetAnchorTranslation: negative anchor index " << anchor);
+    return;
+  }
+  if (static_cast<size_t>(anchor) * 3 >= this->Translations.size())
+  {
+    this->Translations.resize(static_cast<size_t>(anchor + 1) * 3, 0.0);
+  }
+  std::copy_n(std::begin({ x, y, z }), 3, this->Translations.begin() + 3 * anchor);
+  this->Modified();
+}
+void vtkMaterialDeform::RemoveAllAnchorTranslations()
+{
+  this->Translations.clear();
+  this->Modified();
+}
+void vtkMaterialDeform::AddPinnedAnchor(int anchor)
+{
+  this->Pinned.push_back(anchor);
+  this->Modified();
+}
+void vtkMaterialDeform::RemoveAllPinnedAnchors()
+{
+  this->Pinned.clear();
+  this->Modified();
+}
+
+int vtkMaterialDeform::GetFactorizationCount() const
+{
+  return this->Internal->deformer.statistics().factorizations;
+}
+
+int vtkMaterialDeform::GetNumberOfAnchors() const
+{
+  return this->Internal->numAnchors;
+}
+
+int vtkMaterialDeform::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkSelection* selection = vtkSelection::GetData(inputVector[1], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  Internals& I = *this->Internal;
+  if (!input || !output)
+  {
+    vtkErrorMacro("MaterialDeform needs a vtkPolyData input.");
+    return 0;
+  }
+
+  // ---- the cache key: exactly what the factorizations depend on
+  Internals::Key key;
+  key.input = input;
+  key.inputTime = input->GetMTime();
+  key.selection = selection;
+  key.selectionTime = selection ? selection->GetMTime() : 0;
+  key.anchorArray = (!selection && this->AnchorIdArray) ? this->AnchorIdArray : "";
+  for (int index : { ShearArrayIndex, BendingArrayIndex })
+  {
+    vtkInformation* info = this->GetInputArrayInformation(index);
+    const char* name = info->Get(vtkDataObject::FIELD_NAME());
+    const int association =
+      info->Has(vtkDataObject::FIELD_ASSOCIATION()) ? info->Get(vtkDataObject::FIELD_ASSOCIATION()) : -1;
+    (index == ShearArrayIndex ? key.shearName : key.bendingName) = name ? name : "";
+    (index == ShearArrayIndex ? key.shearAssociation : key.bendingAssociation) = association;
+  }
+  key.pinned = this->Pinned;
+  std::sort(key.pinned.begin(), key.pinned.end());
+  key.pinned.erase(std::unique(key.pinned.begin(), key.pinned.end()), key.pinned.end());
+
+  if (!I.valid || !(key == I.key))
+  {
+    I.valid = false;
+    if (!this->Prepare(input, selection, inputVector))
+    {
+      return this->GetAbortOutput() ? 1 : 0;
+    }
+    I.key = key;
+    I.valid = true;
+  }
+  return this->Deform(input, output) ? 1 : 0;
+}
+
+namespace
+{
+/// The stiffness array the user picked for input array `index`, or null for none.
+bool GetStiffnessArray(vtkAlgorithm* self,
+  vtkPolyData* input,
+  int index,
+  const char* what,
+  vtkDataArray*& array,
+  int& association,
+  std::string& error)
+{
+  array = nullptr;
+  vtkInformation* info = self->GetInputArrayInformation(index);
+  const char* name = info->Get(vtkDataObject::FIELD_NAME());
+  association = info->Has(vtkDataObject::FIELD_ASSOCIATION()) ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
+                                                              : vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  if (!name || !*name || std::string(name) == "None")
+  {
+    return true;
+  }
+  if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS && association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    error = Cat(what, " array '", name, "': only point or cell data can hold stiffness");
+    return false;
+  }
+  vtkDataSetAttributes* data = association == vtkDataObject::FIELD_ASSOCIATION_POINTS
+                                 ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
+                                 : static_cast<vtkDataSetAttributes*>(input->GetCellData());
+  array = data->GetArray(name);
+  if (!array)
+  {
+    error = Cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
+    return false;
+  }
+  const int nc = array->GetNumberOfComponents();
+  const bool cells = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  const bool bending = index == BendingArrayIndex;
+  if (!(nc == 1 || (bending && cells && nc == 3)))
+  {
+    error = Cat(what,
+      " array '",
+      name,
+      "' (",
+      AssociationName(association),
+      ") has ",
+      nc,
+      " components; expected 1",
+      (bending && cells) ? " or 3 (per face edge)" : "");
+    return false;
+  }
+  for (vtkIdType t = 0; t < array->GetNumberOfTuples(); ++t)
+  {
+    for (int c = 0; c < nc; ++c)
+    {
+      const double v = array->GetComponent(t, c);
+      if (!(std::isfinite(v) && v > 0.0))
+      {
+        error = Cat(what,
+          " array '",
+          name,
+          "' has the value ",
+          v,
+          " at ",
+          cells ? "cell " : "point ",
+          t,
+          nc > 1 ? Cat(" component ", c) : std::string(),
+          "; stiffness must be a finite number > 0");
+        return false;
+      }
+    }
+  }
+  return true;
+}
+} // namespace
+
+bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtkInformationVector**)
+{
+  Internals& I = *this->Internal;
+  I.prepareWarnings.clear();
+  I.numAnchors = 0;
+  this->UpdateProgress(0.0);
+  const vtkIdType numCells = input->GetNumberOfCells();
+  if (input->GetNumberOfPoints() == 0 || numCells == 0)
+  {
+    vtkErrorMacro("The input mesh is empty (" << input->GetNumberOfPoints() << " points, " << numCells
+                                              << " cells): MaterialDeform needs triangles.");
+    return false;
+  }
+  I.tris = Triangulate(input);
+  const Triangulation& T = I.tris;
+  const int m = static_cast<int>(T.faces.rows());
+  if (m == 0)
+  {
+    vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
+                                                                     << input->GetNumberOfLines()
+                                                                     << " lines): nothing to deform.");
+    return false;
+  }
+  if (T.numTriangulated > 0)
+  {
+    vtkWarningMacro(<< T.numTriangulated << " non-triangle cells (the first is cell " << T.firstTriangulated
+                    << ") were triangulated for the solve; the output keeps the input's cells.");
+  }
+
+  mdcore::DeformProblem problem;
+  const vtkIdType n = input->GetNumberOfPoints();
+  problem.rest.resize(n, 3);
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    input->GetPoint(p, problem.rest.row(p).data());
+  }
+  problem.faces = T.faces;
+  problem.duals = mdcore::dual_edges(problem.faces, static_cast<int>(n));
+  problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
+  this->UpdateProgress(0.05);
+
+  // ---- anchors
+  problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
+  int k = 0;
+  if (selection)
+  {
+    std::vector<char> selected;
+    std::vector<int> parent(m);
+    for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
+    {
+      std::string error;
+      vtkSelectionNode* selNode = selection->GetNode(node);
+      if (!SelectedTriangles(input, selNode, T, selected, error))
+      {
+        vtkErrorMacro("Selection node " << node << ": " << error);
+        return false;
+      }
+      if (std::find(selected.begin(), selected.end(), 1) == selected.end())
+      {
+        vtkErrorMacro("Selection node " << node << " (of " << selection->GetNumberOfNodes()
+                                        << ") selects no triangles of the input, so it gives no anchor.");
+        return false;
+      }
+      // Edge-connected components of the node's faces, numbered by smallest cell id
+      // (triangles are in cell id order, so by smallest triangle index).
+      std::iota(parent.begin(), parent.end(), 0);
+      for (const mdcore::DualEdge& e : problem.duals)
+      {
+        if (selected[e.face[0]] && selected[e.face[1]])
+        {
+          parent[FindRoot(parent, e.face[0])] = FindRoot(parent, e.face[1]);
+        }
+      }
+      std::vector<int> anchorOfRoot(m, -1);
+      int overlaps = 0, firstOverlap = -1;
+      for (int f = 0; f < m; ++f)
+      {
+        if (!selected[f])
+        {
+          continue;
+        }
+        const int r = FindRoot(parent, f);
+        if (anchorOfRoot[r] < 0)
+        {
+          anchorOfRoot[r] = k++;
+        }
+        if (problem.anchorOfFace[f] >= 0)
+        {
+          if (overlaps++ == 0)
+          {
+            firstOverlap = f;
+          }
+          continue;
+        }
+        problem.anchorOfFace[f] = anchorOfRoot[r];
+      }
+      if (overlaps > 0)
+      {
+        vtkWarningMacro(<< "Selection node " << node << " overlaps an earlier node in " << overlaps
+                        << " triangles (the first in cell " << T.cellOfTriangle[firstOverlap]
+                        << "): they stay in the earlier anchor.");
+      }
+    }
+  }
+  else
+  {
+    vtkDataArray* ids = this->AnchorIdArray ? input->GetCellData()->GetArray(this->AnchorIdArray) : nullptr;
+    if (!ids)
+    {
+      vtkErrorMacro("No anchors: connect a selection of anchor cells to the Selection input, or give an integer "
+                    "cell array named by AnchorIdArray (currently '"
+                    << (this->AnchorIdArray ? this->AnchorIdArray : "") << "', not in the input's cell data).");
+      return false;
+    }
+    if (!IsIntegerType(ids->GetDataType()) || ids->GetNumberOfComponents() != 1)
+    {
+      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray
+                                        << "' must be an integer cell array with 1 component (it is "
+                                        << ids->GetDataTypeAsString() << " with " << ids->GetNumberOfComponents()
+                                        << " components).");
+      return false;
+    }
+    for (int f = 0; f < m; ++f)
+    {
+      const double v = ids->GetTuple1(T.cellOfTriangle[f]);
+      if (v >= 0)
+      {
+        if (v > 1e7)
+        {
+          vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' gives cell " << T.cellOfTriangle[f]
+                                            << " the anchor id " << v << ": too large.");
+          return false;
+        }
+        problem.anchorOfFace[f] = static_cast<int>(v);
+        k = std::max(k, static_cast<int>(v) + 1);
+      }
+    }
+    if (k == 0)
+    {
+      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' marks no cell as an anchor (all values < 0).");
+      return false;
+    }
+  }
+  problem.numAnchors = k;
+  I.numAnchors = k;
+
+  // ---- pinned anchors
+  problem.pinned.assign(k, 0);
+  for (int a : this->Pinned)
+  {
+    if (a < 0 || a >= k)
+    {
+      vtkErrorMacro(
+        "PinnedAnchors: anchor " << a << " does not exist (there are " << k << " anchors, 0 to " << k - 1 << ").");
+      return false;
+    }
+    problem.pinned[a] = 1;
+  }
+
+  // ---- stiffness (DESIGN.md section 2)
+  vtkDataArray* shearArray = nullptr;
+  vtkDataArray* bendingArray = nullptr;
+  int shearAssociation = 0, bendingAssociation = 0;
+  std::string error;
+  if (!GetStiffnessArray(this, input, ShearArrayIndex, "Shear stiffness", shearArray, shearAssociation, error) ||
+      !GetStiffnessArray(this, input, BendingArrayIndex, "Bending stiffness", bendingArray, bendingAssociation, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  const auto pointValues = [&](vtkDataArray* a)
+  {
+    Eigen::VectorXd v(n);
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      v[p] = a->GetComponent(p, 0);
+    }
+    return v;
+  };
+  const auto faceValues = [&](vtkDataArray* a)
+  {
+    Eigen::VectorXd v(m);
+    for (int f = 0; f < m; ++f)
+    {
+      v[f] = a->GetComponent(T.cellOfTriangle[f], 0);
+    }
+    return v;
+  };
+  if (!shearArray)
+  {
+    problem.shear = Eigen::VectorXd::Ones(m);
+  }
+  else if (shearAssociation == vtkDataObject::FIELD_ASSOCIATION_POINTS)
+  {
+    problem.shear = mdcore::shear_from_points(problem.faces, pointValues(shearArray));
+  }
+  else
+  {
+    problem.shear = faceValues(shearArray);
+  }
+  if (!bendingArray)
+  {
+    problem.bending = shearArray ? mdcore::bending_from_faces(problem.duals, problem.shear)
+                                 : Eigen::VectorXd::Ones(static_cast<Eigen::Index>(problem.duals.size()));
+  }
+  else if (bendingAssociation == vtkDataObject::FIELD_ASSOCIATION_POINTS)
+  {
+    problem.bending = mdcore::bending_from_points(problem.duals, pointValues(bendingArray));
+  }
+  else if (bendingArray->GetNumberOfComponents() == 3)
+  {
+    if (!T.allTriangles)
+    {
+      vtkErrorMacro("Bending stiffness array '" << bendingArray->GetName()
+                                                << "' has 3 components (one per face edge), which needs a triangle "
+                                                   "mesh; cell "
+                                                << T.firstTriangulated << " is not a triangle.");
+      return false;
+    }
+    Eigen::MatrixX3d perEdge(m, 3);
+    for (int f = 0; f < m; ++f)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        perEdge(f, c) = bendingArray->GetComponent(T.cellOfTriangle[f], c);
+      }
+    }
+    problem.bending = mdcore::bending_from_face_edges(problem.duals, perEdge);
+  }
+  else
+  {
+    problem.bending = mdcore::bending_from_faces(problem.duals, faceValues(bendingArray));
+  }
+  this->UpdateProgress(0.1);
+  if (this->CheckAbort())
+  {
+    return false;
+  }
+
+  // ---- factor both systems
+  mdcore::Report report = I.deformer.prepare(std::move(problem),
+    [this](double f)
+    {
+      this->UpdateProgress(0.1 + 0.8 * f);
+      return !this->CheckAbort();
+    });
+  for (const std::string& w : report.warnings)
+  {
+    vtkWarningMacro(<< w);
+  }
+  if (!report.ok)
+  {
+    if (!report.aborted)
+    {
+      vtkErrorMacro(<< report.error);
+    }
+    return false;
+  }
+  return true;
+}
+
+bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
+{
+  Internals& I = *this->Internal;
+  const int k = I.numAnchors;
+  if (this->GetNumberOfAnchorRotations() > k || this->GetNumberOfAnchorScales() > k ||
+      this->GetNumberOfAnchorTranslations() > k)
+  {
+    vtkWarningMacro("More transforms than anchors ("
+                    << this->GetNumberOfAnchorRotations() << " rotations, " << this->GetNumberOfAnchorScales()
+                    << " scales, " << this->GetNumberOfAnchorTranslations() << " translations for " << k
+                    << " anchors): the extra entries are ignored.");
+  }
+  std::vector<mdcore::AnchorTransform> transforms(k);
+  for (int a = 0; a < k; ++a)
+  {
+    if (a < this->GetNumberOfAnchorRotations())
+    {
+      const double* r = &this->Rotations[4 * a];
+      transforms[a].axis = Eigen::Vector3d(r[0], r[1], r[2]);
+      transforms[a].angleDegrees = r[3];
+    }
+    if (a < this->GetNumberOfAnchorScales())
+    {
+      transforms[a].scale = this->Scales[a];
+    }
+    if (a < this->GetNumberOfAnchorTranslations())
+    {
+      transforms[a].translation = Eigen::Map<const Eigen::Vector3d>(&this->Translations[3 * a]);
+    }
+  }
+  mdcore::Points deformed;
+  mdcore::Report report = I.deformer.deform(transforms, deformed);
+  if (!report.ok)
+  {
+    vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
+    return false;
+  }
+  for (Eigen::Index p = 0; p < deformed.rows(); ++p)
+  {
+    if (!deformed.row(p).allFinite())
+    {
+      vtkErrorMacro("The solve produced a non-finite position at point "
+                    << p << " (the transforms or coordinates overflow double precision); no output.");
+      return false;
+    }
+  }
+  this->UpdateProgress(0.95);
+
+  output->ShallowCopy(input);
+  vtkNew<vtkPoints> points;
+  points->SetDataType(input->GetPoints()->GetDataType());
+  points->SetNumberOfPoints(deformed.rows());
+  for (Eigen::Index p = 0; p < deformed.rows(); ++p)
+  {
+    points->SetPoint(p, deformed.row(p).data());
+  }
+  output->SetPoints(points);
+
+  const vtkIdType numCells = input->GetNumberOfCells();
+  vtkNew<vtkIntArray> anchorId;
+  anchorId->SetName("AnchorId");
+  anchorId->SetNumberOfTuples(numCells);
+  anchorId->FillValue(-1);
+  const Eigen::VectorXi& anchorOfFace = I.deformer.problem().anchorOfFace;
+  for (size_t f = 0; f < I.tris.cellOfTriangle.size(); ++f)
+  {
+    anchorId->SetValue(I.tris.cellOfTriangle[f], anchorOfFace[static_cast<Eigen::Index>(f)]);
+  }
+  output->GetCellData()->AddArray(anchorId);
+  if (this->OutputWeights)
+  {
+    vtkNew<vtkDoubleArray> weights;
+    weights->SetName("BlendWeights");
+    weights->SetNumberOfComponents(k);
+    weights->SetNumberOfTuples(numCells);
+    weights->Fill(0.0);
+    std::vector<int> count(numCells, 0);
+    const mdcore::Weights& W = I.deformer.weights();
+    for (size_t f = 0; f < I.tris.cellOfTriangle.size(); ++f)
+    {
+      const vtkIdType c = I.tris.cellOfTriangle[f];
+      ++count[c];
+      for (int a = 0; a < k; ++a)
+      {
+        weights->SetComponent(c, a, weights->GetComponent(c, a) + W(static_cast<Eigen::Index>(f), a));
+      }
+    }
+    for (vtkIdType c = 0; c < numCells; ++c)
+    {
+      if (count[c] > 1)
+      {
+        for (int a = 0; a < k; ++a)
+        {
+          weights->SetComponent(c, a, weights->GetComponent(c, a) / count[c]);
+        }
+      }
+    }
+    output->GetCellData()->AddArray(weights);
+  }
+  this->UpdateProgress(1.0);
+  return true;
+}
+
+void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  const auto printList = [&](const char* name, const auto& values)
+  {
+    os << indent << name << ":";
+    for (const auto& v : values)
+    {
+      os << " " << v;
+    }
+    os << "\n";
+  };
+  printList("AnchorRotations", this->Rotations);
+  printList("AnchorScales", this->Scales);
+  printList("AnchorTranslations", this->Translations);
+  printList("PinnedAnchors", this->Pinned);
+  os << indent << "AnchorIdArray: " << (this->AnchorIdArray ? this->AnchorIdArray : "(none)") << "\n";
+  os << indent << "OutputWeights: " << this->OutputWeights << "\n";
+  os << indent << "FactorizationCount: " << this->GetFactorizationCount() << "\n";
+  os << indent << "NumberOfAnchors: " << this->GetNumberOfAnchors() << "\n";
+}

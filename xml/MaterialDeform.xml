@@ -1,0 +1,148 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="MaterialDeform" class="vtkMaterialDeform" label="Material Deform">
+      <Documentation short_help="Material-aware deformation of a triangle mesh from anchor patches."
+                     long_help="Deforms a triangle mesh from a few anchor patches so that stiff parts stay rigid and flexible parts absorb the bending and shearing (Popa, Julius and Sheffer, Interactive and Linear Material Aware Deformations).">
+        Step 1 blends the anchors' rotations and scales over the faces with a bending-stiffness weighted
+        Laplacian on the faces' dual graph (in the log domain); step 2 solves the vertex positions by a
+        shear-stiffness weighted least-squares fit of the faces' deformation gradients. Both systems are
+        factored once per anchor selection: changing only AnchorRotations, AnchorScales or
+        AnchorTranslations is a blend plus one back-substitution. Output: the input with deformed
+        points, all its arrays, cell data AnchorId (-1 for free cells) and optionally cell data
+        BlendWeights (one component per anchor).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="scalar_arrays" attribute_type="any" number_of_components="1" optional="1"/>
+        <InputArrayDomain name="bending_arrays" attribute_type="any" optional="1"/>
+        <InputArrayDomain name="cell_arrays" attribute_type="cell" number_of_components="1" optional="1"/>
+        <Documentation>The triangle mesh to deform (polygons and strips are triangulated internally).</Documentation>
+      </InputProperty>
+      <InputProperty name="Selection" command="SetInputConnection" port_index="1" panel_visibility="default">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkSelection"/>
+        </DataTypeDomain>
+        <Hints>
+          <SelectionInput/>
+        </Hints>
+        <Documentation>
+          The anchor cells. Any selection works (ids, points, frustum, blocks...); it is converted to cells,
+          and a point selection selects the faces whose three points are all selected. The faces of each
+          selection node are split into edge-connected components. Numbering rule: anchors are numbered by
+          selection node order and, within a node, by increasing smallest cell id. So one ID selection with
+          far-apart ids gives one anchor per patch, and selections added with Ctrl in the GUI give one anchor
+          each, in the order they were added. Without a selection, the cell array named by AnchorIdArray
+          gives the anchors.
+        </Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="AnchorRotations" command="SetAnchorRotation"
+          clean_command="RemoveAllAnchorRotations" set_number_command="SetNumberOfAnchorRotations"
+          repeat_command="1" use_index="1" number_of_elements_per_command="4"
+          number_of_elements="0" default_values="none">
+        <Documentation>
+          Per anchor, in anchor order: rotation axis x, y, z and angle in degrees (not wrapped: 720 is two full
+          turns). Anchors without an entry are not rotated. A zero axis is only valid with a zero angle.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AnchorScales" command="SetAnchorScale"
+          clean_command="RemoveAllAnchorScales" set_number_command="SetNumberOfAnchorScales"
+          repeat_command="1" use_index="1" number_of_elements_per_command="1"
+          number_of_elements="0" default_values="none">
+        <Documentation>Per anchor: uniform scale, > 0. Anchors without an entry keep scale 1.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AnchorTranslations" command="SetAnchorTranslation"
+          clean_command="RemoveAllAnchorTranslations" set_number_command="SetNumberOfAnchorTranslations"
+          repeat_command="1" use_index="1" number_of_elements_per_command="3"
+          number_of_elements="0" default_values="none">
+        <Documentation>
+          Per anchor: translation x, y, z, used when the anchor is pinned (its points go to c + t + T (x - c),
+          c the mean of its rest points).
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PinnedAnchors" command="AddPinnedAnchor"
+          clean_command="RemoveAllPinnedAnchors" repeat_command="1" number_of_elements_per_command="1"
+          number_of_elements="0" default_values="none">
+        <Documentation>
+          Indices of the anchors whose points are fixed (at c + t + T (x - c)). Unpinned anchors prescribe only
+          the transform of their faces; without any pinned anchor, the centroid of the lowest-numbered anchor
+          of each connected component stays in place.
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="ShearStiffness" command="SetInputArrayToProcess"
+          number_of_elements="5" element_types="0 0 0 0 2" default_values="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="scalar_arrays"
+            none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Shear stiffness (> 0): a cell scalar (per face) or a point scalar (a face takes the mean of its three
+          points). None means 1 everywhere. Low values let faces shear and stretch.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="BendingStiffness" command="SetInputArrayToProcess"
+          number_of_elements="5" element_types="0 0 0 0 2" default_values="1">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="bending_arrays"
+            none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Bending stiffness (> 0) per dual edge (face pair across a mesh edge): a point scalar (mean of the
+          edge's two points), a cell scalar (mean of the two faces), or a 3-component cell array with one value
+          per face edge (component c is edge (v_c, v_c+1); mean of the two faces' values), as LearnStiffness
+          writes it. None: derived from the shear stiffness if one is given, else 1. Low values let the
+          rotation change quickly (joints); high values keep a region rigid.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="AnchorIdArray" command="SetAnchorIdArray" number_of_elements="1"
+          default_values="AnchorId" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="cell_arrays">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Used only when no selection is connected: an integer cell array giving each cell's anchor
+          (>= 0: anchor index, &lt; 0: free).
+        </Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="OutputWeights" command="SetOutputWeights" number_of_elements="1"
+          default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also output cell data BlendWeights (one component per anchor) to see the propagation.</Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Anchors">
+        <Property name="Selection"/>
+        <Property name="AnchorRotations"/>
+        <Property name="AnchorScales"/>
+        <Property name="AnchorTranslations"/>
+        <Property name="PinnedAnchors"/>
+        <Property name="AnchorIdArray"/>
+      </PropertyGroup>
+      <PropertyGroup label="Stiffness">
+        <Property name="ShearStiffness"/>
+        <Property name="BendingStiffness"/>
+      </PropertyGroup>
+      <PropertyGroup label="Output">
+        <Property name="OutputWeights"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="Material Deformation"/>
+        <InitializationHelper class="vtkSMExtractSelectionProxyInitializationHelper"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
