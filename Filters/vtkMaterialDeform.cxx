@@ -221,8 +221,10 @@ struct vtkMaterialDeform::Internals
 {
   struct Key
   {
-    vtkPolyData* input = nullptr;
-    vtkMTimeType inputTime = 0;
+    // The arrays the factorizations read, by (object, MTime). ParaView shallow-copies the
+    // input on every execution (its own MTime changes), but the arrays stay the same objects
+    // until upstream really changes; MTimes are global and monotonic, so no reuse aliasing.
+    std::vector<std::pair<const void*, vtkMTimeType>> arrays;
     vtkSelection* selection = nullptr;
     vtkMTimeType selectionTime = 0;
     std::string anchorArray, shearName, bendingName;
@@ -231,8 +233,7 @@ struct vtkMaterialDeform::Internals
 
     auto tie() const
     {
-      return std::tie(input,
-        inputTime,
+      return std::tie(arrays,
         selection,
         selectionTime,
         anchorArray,
@@ -396,8 +397,13 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
 
   // ---- the cache key: exactly what the factorizations depend on
   Internals::Key key;
-  key.input = input;
-  key.inputTime = input->GetMTime();
+  const auto addArray = [&key](vtkObject* o) { key.arrays.emplace_back(o, o ? o->GetMTime() : 0); };
+  addArray(input->GetPoints() ? input->GetPoints()->GetData() : nullptr);
+  for (vtkCellArray* cells : { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
+  {
+    addArray(cells ? cells->GetOffsetsArray() : nullptr);
+    addArray(cells ? cells->GetConnectivityArray() : nullptr);
+  }
   key.selection = selection;
   key.selectionTime = selection ? selection->GetMTime() : 0;
   key.anchorArray = (!selection && this->AnchorIdArray) ? this->AnchorIdArray : "";
@@ -410,6 +416,15 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
     (index == ShearArrayIndex ? key.shearName : key.bendingName) = name ? name : "";
     (index == ShearArrayIndex ? key.shearAssociation : key.bendingAssociation) = association;
   }
+  for (int index : { ShearArrayIndex, BendingArrayIndex })
+  {
+    const std::string& name = index == ShearArrayIndex ? key.shearName : key.bendingName;
+    const int association = index == ShearArrayIndex ? key.shearAssociation : key.bendingAssociation;
+    addArray(association == vtkDataObject::FIELD_ASSOCIATION_POINTS
+               ? input->GetPointData()->GetAbstractArray(name.c_str())
+               : input->GetCellData()->GetAbstractArray(name.c_str()));
+  }
+  addArray(key.anchorArray.empty() ? nullptr : input->GetCellData()->GetAbstractArray(key.anchorArray.c_str()));
   key.pinned = this->Pinned;
   std::sort(key.pinned.begin(), key.pinned.end());
   key.pinned.erase(std::unique(key.pinned.begin(), key.pinned.end()), key.pinned.end());

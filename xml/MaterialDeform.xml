@@ -124,6 +124,16 @@
         <BooleanDomain name="bool"/>
         <Documentation>Also output cell data BlendWeights (one component per anchor) to see the propagation.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="FactorizationCount" command="GetFactorizationCount" information_only="1"
+          number_of_elements="1" default_values="0">
+        <SimpleIntInformationHelper/>
+        <Documentation>How many times the two systems were factored (cache misses); read-only.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfAnchors" command="GetNumberOfAnchors" information_only="1"
+          number_of_elements="1" default_values="0">
+        <SimpleIntInformationHelper/>
+        <Documentation>Anchors found in the last execution; read-only.</Documentation>
+      </IntVectorProperty>
       <PropertyGroup label="Anchors">
         <Property name="Selection"/>
         <Property name="AnchorRotations"/>

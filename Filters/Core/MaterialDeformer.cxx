@@ -31,6 +31,71 @@ std::string cat(const Parts&... parts)
   (s << ... << parts);
   return s.str();
 }
+
+// Step 2's normal matrix: per energy face, K = psi B B^T with B the hat-function gradients
+// of its points (rows of E+ and minus their sum). L gets the free-by-free lower triangle;
+// LFixed (if given) the free-by-fixed block, gradient (if given) the psi-scaled rows of E+.
+void assemble_normal_matrix(const DeformProblem& P,
+  const std::vector<int>& energyFace,
+  const std::vector<int>& unknown,
+  const std::vector<int>& fixedColumn,
+  SparseMatrix& L,
+  SparseMatrix* LFixed,
+  std::vector<Eigen::Matrix<double, 2, 3>>* gradient)
+{
+  if (gradient)
+  {
+    gradient->resize(energyFace.size());
+  }
+  std::vector<Eigen::Triplet<double>> freeTriplets, fixedTriplets;
+  freeTriplets.reserve(energyFace.size() * 6);
+  for (size_t e = 0; e < energyFace.size(); ++e)
+  {
+    const int f = energyFace[e];
+    Eigen::Matrix<double, 3, 2> E;
+    E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
+    E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
+    const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
+    if (gradient)
+    {
+      (*gradient)[e] = P.shear[f] * pinv;
+    }
+    Eigen::Matrix3d B; // rows: hat-function gradients of the face's points a, b, c
+    B.row(0) = -pinv.row(0) - pinv.row(1);
+    B.row(1) = pinv.row(0);
+    B.row(2) = pinv.row(1);
+    const Eigen::Matrix3d K = P.shear[f] * (B * B.transpose());
+    for (int r = 0; r < 3; ++r)
+    {
+      const int ur = unknown[P.faces(f, r)];
+      if (ur < 0)
+      {
+        continue;
+      }
+      for (int s = 0; s < 3; ++s)
+      {
+        const int ps = P.faces(f, s);
+        const int us = unknown[ps];
+        if (us >= 0)
+        {
+          if (ur >= us)
+          {
+            freeTriplets.emplace_back(ur, us, K(r, s));
+          }
+        }
+        else if (LFixed)
+        {
+          fixedTriplets.emplace_back(ur, fixedColumn[ps], K(r, s));
+        }
+      }
+    }
+  }
+  L.setFromTriplets(freeTriplets.begin(), freeTriplets.end());
+  if (LFixed)
+  {
+    LFixed->setFromTriplets(fixedTriplets.begin(), fixedTriplets.end());
+  }
+}
 } // namespace
 
 Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& progress)
@@ -436,54 +501,12 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
   }
   const int numFree = static_cast<int>(this->FreePoint.size());
-  this->Gradient.resize(this->EnergyFace.size());
-  std::vector<Eigen::Triplet<double>> freeTriplets, fixedTriplets;
-  freeTriplets.reserve(this->EnergyFace.size() * 6);
-  for (size_t e = 0; e < this->EnergyFace.size(); ++e)
-  {
-    const int f = this->EnergyFace[e];
-    Eigen::Matrix<double, 3, 2> E;
-    E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
-    E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
-    const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
-    this->Gradient[e] = P.shear[f] * pinv;
-    Eigen::Matrix3d B; // rows: hat-function gradients of the face's points a, b, c
-    B.row(0) = -pinv.row(0) - pinv.row(1);
-    B.row(1) = pinv.row(0);
-    B.row(2) = pinv.row(1);
-    const Eigen::Matrix3d K = P.shear[f] * (B * B.transpose());
-    for (int r = 0; r < 3; ++r)
-    {
-      const int pr = P.faces(f, r);
-      if (this->Unknown[pr] < 0)
-      {
-        continue;
-      }
-      for (int s = 0; s < 3; ++s)
-      {
-        const int ps = P.faces(f, s);
-        if (this->Unknown[ps] >= 0)
-        {
-          if (this->Unknown[pr] >= this->Unknown[ps])
-          {
-            freeTriplets.emplace_back(this->Unknown[pr], this->Unknown[ps], K(r, s));
-          }
-        }
-        else
-        {
-          fixedTriplets.emplace_back(this->Unknown[pr], fixedColumn[ps], K(r, s));
-        }
-      }
-    }
-  }
+  SparseMatrix L(numFree, numFree);
   this->LFixed.resize(numFree, static_cast<Eigen::Index>(this->FixedPoint.size()));
-  this->LFixed.setFromTriplets(fixedTriplets.begin(), fixedTriplets.end());
+  assemble_normal_matrix(P, this->EnergyFace, this->Unknown, fixedColumn, L, &this->LFixed, &this->Gradient);
   this->Solver = SparseSPDSolver();
   if (numFree > 0)
   {
-    SparseMatrix L(numFree, numFree);
-    L.setFromTriplets(freeTriplets.begin(), freeTriplets.end());
-    freeTriplets = {};
     if (!step(0.65))
     {
       return report;
@@ -505,6 +528,17 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   this->IsPrepared = true;
   step(1.0);
   return report;
+}
+
+SparseMatrix MaterialDeformer::positionMatrix() const
+{
+  const int numFree = static_cast<int>(this->FreePoint.size());
+  SparseMatrix L(numFree, numFree);
+  if (this->IsPrepared)
+  {
+    assemble_normal_matrix(this->Problem, this->EnergyFace, this->Unknown, {}, L, nullptr, nullptr);
+  }
+  return L;
 }
 
 void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog, std::vector<LogTransform>& faceLog) const

@@ -64,6 +64,12 @@ public:
   const std::vector<Eigen::Vector3d>& anchorCentroids() const { return this->AnchorCentroid; }
   /// Faces left out of step 2 (area <= 1e-14 diagonal^2).
   const std::vector<char>& degenerate() const { return this->Degenerate; }
+  /// The factored position system (free points by free points), e.g. to time its bare
+  /// back-substitution.
+  const SparseSPDSolver& positionSolver() const { return this->Solver; }
+  /// Lower triangle of the position system's normal matrix as prepare() factored it,
+  /// re-assembled from the rest geometry (for tests and the benchmark; not cached).
+  SparseMatrix positionMatrix() const;
 
 private:
   DeformProblem Problem;

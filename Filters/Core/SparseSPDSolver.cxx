@@ -5,8 +5,30 @@
 #include <Eigen/CholmodSupport>
 #endif
 
+#include <atomic>
+
 namespace mdcore
 {
+namespace
+{
+std::atomic<SparseSPDSolver::Backend> DefaultBackend{ SparseSPDSolver::Backend::SimplicialLDLT };
+} // namespace
+
+SparseSPDSolver::Backend SparseSPDSolver::default_backend()
+{
+  return DefaultBackend.load();
+}
+
+bool SparseSPDSolver::set_default_backend(Backend backend)
+{
+  if (!available(backend))
+  {
+    return false;
+  }
+  DefaultBackend.store(backend);
+  return true;
+}
+
 struct SparseSPDSolver::Impl
 {
   // Copies of the factor in the layout the fused solve walks: strictly lower L by column.

@@ -21,13 +21,20 @@ public:
     Cholmod
   };
 
-  explicit SparseSPDSolver(Backend backend = Backend::SimplicialLDLT);
+  /// backend: defaults to default_backend().
+  explicit SparseSPDSolver(Backend backend = default_backend());
   ~SparseSPDSolver();
   SparseSPDSolver(SparseSPDSolver&&) noexcept;
   SparseSPDSolver& operator=(SparseSPDSolver&&) noexcept;
 
   /// True if this build has the backend.
   static bool available(Backend backend);
+
+  /// Process-wide backend of default-constructed solvers (both of MaterialDeformer's
+  /// systems); lets the benchmark compare backends without changing any other interface.
+  static Backend default_backend();
+  /// Returns false (and changes nothing) if this build lacks the backend.
+  static bool set_default_backend(Backend backend);
 
   /// A: n by n symmetric (the lower triangle is read). Returns false if A is not positive
   /// definite (numerically); error() then says so.
