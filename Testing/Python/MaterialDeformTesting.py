@@ -4,7 +4,6 @@ import sys
 
 from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager as sm
-from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 
 
@@ -19,20 +18,32 @@ def load_plugin():
 
 
 class Messages:
-    """Captures vtkErrorMacro/vtkWarningMacro text (builtin session: same process)."""
+    """Collects the vtkErrorMacro/vtkWarningMacro text of watched filters (builtin session:
+    the VTK objects live in this process). Observed messages do not reach the console."""
 
     def __init__(self):
-        self.window = vtkStringOutputWindow()
-        self.previous = vtkOutputWindow.GetInstance()
-        vtkOutputWindow.SetInstance(self.window)
+        self.texts = []
+
+    def watch(self, proxy):
+        from vtkmodules.util.misc import calldata_type
+        from vtkmodules.util.vtkConstants import VTK_STRING
+
+        @calldata_type(VTK_STRING)
+        def collect(obj, event, text):
+            self.texts.append(f"{event}: {text}")
+
+        algorithm = proxy.GetClientSideObject()
+        algorithm.AddObserver("ErrorEvent", collect)
+        algorithm.AddObserver("WarningEvent", collect)
+        return proxy
 
     def take(self):
-        text = self.window.GetOutput()
-        self.window.Initialize()
+        text = "\n".join(self.texts)
+        self.texts = []
         return text
 
     def restore(self):
-        vtkOutputWindow.SetInstance(self.previous)
+        pass
 
 
 def fetch(proxy):

@@ -1,0 +1,12 @@
+# pvpython tests: load the built plugin, drive the MaterialDeform proxy, assert numbers.
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+set(python_tests
+  TestMaterialDeformPython
+  TestMaterialDeformCache
+  TestMaterialDeformErrors)
+foreach (name IN LISTS python_tests)
+  add_test(NAME MaterialDeform.Python.${name}
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py" "$<TARGET_FILE:MaterialDeformation>")
+  set_tests_properties(MaterialDeform.Python.${name} PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback")
+endforeach ()
