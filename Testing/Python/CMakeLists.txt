@@ -3,7 +3,8 @@ find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
 set(python_tests
   TestMaterialDeformPython
   TestMaterialDeformCache
-  TestMaterialDeformErrors)
+  TestMaterialDeformErrors
+  TestMaterialDeformProgress)
 foreach (name IN LISTS python_tests)
   add_test(NAME MaterialDeform.Python.${name}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
