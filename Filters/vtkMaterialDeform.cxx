@@ -10,6 +10,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkLogger.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -59,6 +60,36 @@ struct Triangulation
 Triangulation Triangulate(vtkPolyData* input)
 {
   Triangulation t;
+  vtkCellArray* polys = input->GetPolys();
+  const vtkIdType polyOffset0 = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  if (polys->IsHomogeneous() == 3 && input->GetNumberOfStrips() == 0)
+  {
+    // Fast path, the common case: an all-triangle mesh is copied straight from the
+    // connectivity array.
+    const vtkIdType m = polys->GetNumberOfCells();
+    t.faces.resize(m, 3);
+    t.cellOfTriangle.resize(static_cast<size_t>(m));
+    const auto copy = [&](const auto* ids)
+    {
+      for (vtkIdType f = 0; f < m; ++f)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          t.faces(f, c) = static_cast<int>(ids[3 * f + c]);
+        }
+        t.cellOfTriangle[f] = polyOffset0 + f;
+      }
+    };
+    if (polys->IsStorage64Bit())
+    {
+      copy(polys->GetConnectivityArray64()->GetPointer(0));
+    }
+    else
+    {
+      copy(polys->GetConnectivityArray32()->GetPointer(0));
+    }
+    return t;
+  }
   std::vector<int> tri;
   tri.reserve(static_cast<size_t>(input->GetNumberOfPolys()) * 3);
   const vtkIdType polyOffset = input->GetNumberOfVerts() + input->GetNumberOfLines();
@@ -530,6 +561,8 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
                                               << " cells): MaterialDeform needs triangles.");
     return false;
   }
+  vtkLogScopeF(TRACE, "MaterialDeform: prepare");
+  vtkLogStartScope(TRACE, "triangulate and dual graph");
   I.tris = Triangulate(input);
   const Triangulation& T = I.tris;
   const int m = static_cast<int>(T.faces.rows());
@@ -549,16 +582,26 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   mdcore::DeformProblem problem;
   const vtkIdType n = input->GetNumberOfPoints();
   problem.rest.resize(n, 3);
-  for (vtkIdType p = 0; p < n; ++p)
+  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(input->GetPoints()->GetData()))
   {
-    input->GetPoint(p, problem.rest.row(p).data());
+    problem.rest = Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
+  }
+  else
+  {
+    vtkDataArray* data = input->GetPoints()->GetData();
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      data->GetTuple(p, problem.rest.row(p).data());
+    }
   }
   problem.faces = T.faces;
   problem.duals = mdcore::dual_edges(problem.faces, static_cast<int>(n));
   problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
   this->UpdateProgress(0.05);
 
+  vtkLogEndScope("triangulate and dual graph");
   // ---- anchors
+  vtkLogStartScope(TRACE, "anchors");
   problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
   int k = 0;
   if (selection)
@@ -663,6 +706,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   problem.numAnchors = k;
   I.numAnchors = k;
 
+  vtkLogEndScope("anchors");
   // ---- pinned anchors
   problem.pinned.assign(k, 0);
   for (int a : this->Pinned)
@@ -757,6 +801,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
 
   // ---- factor both systems
+  vtkLogScopeF(TRACE, "blend weights and factorization");
   mdcore::Report report = I.deformer.prepare(std::move(problem),
     [this](double f)
     {
