@@ -98,4 +98,29 @@ d5.PinnedAnchors = [0]
 a5 = np.array(T.fetch(d5).CellData["AnchorId"])
 check(a5[17] == 0 and a5[4242] == 1 and (a5 >= 0).sum() == 2, "AnchorIdArray gives the anchors")
 
+# --- a frustum selection (what "Select Cells Through" makes): a box around the +x pole
+# 8 corners, each (x, y, z, w): near face then far face, a box x in [0.45, 0.6], |y|,|z| < 0.1
+box = []
+for x in (0.6, 0.45):
+    for y, z in ((-0.1, -0.1), (-0.1, 0.1), (0.1, -0.1), (0.1, 0.1)):
+        box += [x, y, z, 1.0]
+fr = FrustumSelectionSource(Frustum=box, FieldType='CELL')
+d6 = simple.MaterialDeform(Input=mesh, Selection=fr)
+a6 = np.array(T.fetch(d6).CellData["AnchorId"])
+centers = X0[conn].mean(axis=1)
+inside = (centers[:, 0] > 0.45) & (np.abs(centers[:, 1]) < 0.1) & (np.abs(centers[:, 2]) < 0.1)
+check((a6 == 0).sum() > 0 and np.all(a6[inside] == 0), f"frustum selection gives one anchor ({(a6 == 0).sum()} cells)")
+
+# --- a threshold selection on a cell array: two caps of the sphere in one node, two anchors
+zc = T.add_array(mesh, 'Height', 'CELLS', "np.abs(X[C].mean(axis=1)[:, 2])")
+th = ThresholdSelectionSource(ArrayName='Height', Thresholds=[0.45, 1.0], FieldType='CELL')
+d7 = simple.MaterialDeform(Input=zc, Selection=th)
+d7.UpdatePipeline()
+d7.UpdatePropertyInformation()
+a7 = np.array(T.fetch(d7).CellData["AnchorId"])
+check(d7.GetPropertyValue("NumberOfAnchors") == 2, "threshold selection of two caps gives two anchors")
+z0, z1 = centers[a7 == 0][:, 2], centers[a7 == 1][:, 2]
+check(len(z0) > 0 and len(z1) > 0 and (np.all(z0 > 0) and np.all(z1 < 0) or np.all(z0 < 0) and np.all(z1 > 0)),
+      "caps are separate anchors")
+
 T.finish()
