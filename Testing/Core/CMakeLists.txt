@@ -1,4 +1,11 @@
 find_package(GTest REQUIRED)
-add_executable(CoreTests TestCore.cxx)
+add_executable(CoreTests
+  TestBlendWeights.cxx
+  TestDualGraph.cxx
+  TestErrors.cxx
+  TestMaterialDeformer.cxx
+  TestReference.cxx
+  TestSparseSPDSolver.cxx
+  TestStiffness.cxx)
 target_link_libraries(CoreTests PRIVATE MaterialDeformCore GTest::gtest GTest::gtest_main)
 gtest_discover_tests(CoreTests TEST_PREFIX "Core.")

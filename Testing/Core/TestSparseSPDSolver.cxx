@@ -1,0 +1,174 @@
+// SparseSPDSolver: the fused 3-column back-substitution against Eigen's SimplicialLDLT.
+#include "TestHelpers.h"
+
+#include <Eigen/SparseCholesky>
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace mdtest;
+
+namespace
+{
+// Weighted graph Laplacian of a ring plus random chords on n nodes (connected), plus
+// dirichlet[i] on the diagonal (the Dirichlet rows of a harmonic problem).
+SparseMatrix laplacian(std::mt19937& rng, int n, int chords, const Eigen::VectorXd& dirichlet, bool lowerOnly = false)
+{
+  std::uniform_real_distribution<double> weight(0.1, 10.0);
+  std::uniform_int_distribution<int> node(0, n - 1);
+  std::set<std::pair<int, int>> edges;
+  for (int i = 0; i < n; ++i)
+  {
+    edges.emplace(std::min(i, (i + 1) % n), std::max(i, (i + 1) % n));
+  }
+  for (int c = 0; c < chords; ++c)
+  {
+    const int a = node(rng), b = node(rng);
+    if (a != b)
+    {
+      edges.emplace(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::vector<Eigen::Triplet<double>> t;
+  for (const auto& [a, b] : edges)
+  {
+    const double w = weight(rng);
+    t.emplace_back(a, a, w);
+    t.emplace_back(b, b, w);
+    t.emplace_back(b, a, -w);
+    if (!lowerOnly)
+    {
+      t.emplace_back(a, b, -w);
+    }
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    if (dirichlet[i] != 0.0)
+    {
+      t.emplace_back(i, i, dirichlet[i]);
+    }
+  }
+  SparseMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+Eigen::VectorXd some_dirichlet(std::mt19937& rng, int n, int count)
+{
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+  std::uniform_int_distribution<int> node(0, n - 1);
+  for (int c = 0; c < count; ++c)
+  {
+    d[node(rng)] = std::uniform_real_distribution<double>(0.5, 5.0)(rng);
+  }
+  return d;
+}
+} // namespace
+
+TEST(SparseSPDSolver, Solve3MatchesSimplicialLDLT)
+{
+  std::mt19937 rng(31);
+  for (int n : { 1, 2, 7, 60, 500 })
+  {
+    SCOPED_TRACE(n);
+    const SparseMatrix A = laplacian(rng, n, 2 * n, some_dirichlet(rng, n, 1 + n / 20));
+    SparseSPDSolver solver;
+    ASSERT_TRUE(solver.factorize(A)) << solver.error();
+    EXPECT_EQ(solver.size(), n);
+    EXPECT_TRUE(solver.error().empty());
+    const Points B = Points::Random(n, 3);
+    Points X = B;
+    solver.solve3(X);
+    Eigen::SimplicialLDLT<SparseMatrix> reference(A);
+    ASSERT_EQ(reference.info(), Eigen::Success);
+    const Eigen::MatrixX3d expect = reference.solve(Eigen::MatrixX3d(B));
+    EXPECT_LT((Eigen::MatrixX3d(X) - expect).norm() / expect.norm(), 1e-10);
+    // And it actually solves the system.
+    EXPECT_LT((A * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-10);
+  }
+}
+
+TEST(SparseSPDSolver, SolveAnyColumnCount)
+{
+  std::mt19937 rng(32);
+  const int n = 120;
+  const SparseMatrix A = laplacian(rng, n, 200, some_dirichlet(rng, n, 4));
+  SparseSPDSolver solver;
+  ASSERT_TRUE(solver.factorize(A)) << solver.error();
+  Eigen::SimplicialLDLT<SparseMatrix> reference(A);
+  for (int k : { 1, 2, 3, 4, 5, 7 })
+  {
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, k);
+    Eigen::MatrixXd X = B;
+    solver.solve(X);
+    const Eigen::MatrixXd expect = reference.solve(B);
+    EXPECT_LT((X - expect).norm() / expect.norm(), 1e-10) << k << " columns";
+  }
+}
+
+TEST(SparseSPDSolver, ReadsTheLowerTriangle)
+{
+  std::mt19937 rngFull(33), rngLower(33);
+  const int n = 80;
+  const Eigen::VectorXd d = some_dirichlet(rngFull, n, 3);
+  some_dirichlet(rngLower, n, 3);
+  const SparseMatrix full = laplacian(rngFull, n, 100, d);
+  const SparseMatrix lower = laplacian(rngLower, n, 100, d, true);
+  ASSERT_EQ(Eigen::MatrixXd(full).triangularView<Eigen::Lower>().toDenseMatrix(), Eigen::MatrixXd(lower));
+  SparseSPDSolver a, b;
+  ASSERT_TRUE(a.factorize(full));
+  ASSERT_TRUE(b.factorize(lower));
+  const Points B = Points::Random(n, 3);
+  Points Xa = B, Xb = B;
+  a.solve3(Xa);
+  b.solve3(Xb);
+  EXPECT_LT((Xa - Xb).norm() / Xa.norm(), 1e-13);
+}
+
+namespace
+{
+void expect_pure_laplacians_rejected(std::mt19937& rng, std::initializer_list<int> sizes)
+{
+  for (int n : sizes)
+  {
+    for (int trial = 0; trial < 3; ++trial)
+    {
+      const SparseMatrix A = laplacian(rng, n, 3 * n, Eigen::VectorXd::Zero(n));
+      SparseSPDSolver solver;
+      EXPECT_FALSE(solver.factorize(A)) << "pure Laplacian, n = " << n << ", trial " << trial;
+      EXPECT_FALSE(solver.error().empty());
+    }
+  }
+}
+} // namespace
+
+TEST(SparseSPDSolver, SingularLaplacianIsRejected)
+{
+  std::mt19937 rng(34);
+  expect_pure_laplacians_rejected(rng, { 2, 10, 50, 200 });
+}
+
+// KNOWN BUG (reported to the solver's owner, not fixed here): the singularity test is a
+// relative pivot threshold (min pivot > 1e-14 max pivot), but the round-off left in the last
+// pivot of a singular Laplacian grows with n: measured min/max pivot ratios of 1e-14 to
+// 5e-14 at n = 2000 and 2e-13 to 3e-13 at n = 4000 (random graphs with 3n chords, Eigen's
+// SimplicialLDLT), so factorize() accepts some of these singular matrices (the supernodal
+// backend too). Run with --gtest_also_run_disabled_tests.
+TEST(SparseSPDSolver, DISABLED_SingularLaplacianIsRejectedLarge)
+{
+  std::mt19937 rng(36);
+  expect_pure_laplacians_rejected(rng, { 1000, 2000, 4000 });
+}
+
+TEST(SparseSPDSolver, IndefiniteMatrixIsRejected)
+{
+  std::mt19937 rng(35);
+  const int n = 40;
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+  d[3] = -50.0; // 1^T A 1 = sum(d) = -49 < 0: indefinite
+  d[7] = 1.0;
+  const SparseMatrix A = laplacian(rng, n, 60, d);
+  SparseSPDSolver solver;
+  EXPECT_FALSE(solver.factorize(A));
+  EXPECT_FALSE(solver.error().empty());
+}
