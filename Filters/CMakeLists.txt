@@ -1,5 +1,7 @@
 set(classes
   vtkMaterialDeform)
 vtk_module_add_module(MaterialDeform::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  SOURCES vtkMaterialDeformInternals.cxx
+  PRIVATE_HEADERS vtkMaterialDeformInternals.h)
 vtk_module_link(MaterialDeform::Filters PRIVATE MaterialDeformCore)

@@ -141,6 +141,14 @@ protected:
   virtual bool Prepare(vtkPolyData* input, vtkSelection* selection, vtkInformationVector** inputVector);
 
   /**
+   * Hook for subclasses, called by Prepare once anchors, shear and bending are read and
+   * before the systems are factored: add fields to the mdcore::DeformProblem that
+   * `problem` points to (opaque here to keep Eigen out of the public header).
+   * Returns false after a vtkErrorMacro.
+   */
+  virtual bool CompleteProblem(vtkPolyData* input, void* problem);
+
+  /**
    * Cache hit or miss: blend the anchors' transforms and back-substitute into output.
    */
   virtual bool Deform(vtkPolyData* input, vtkPolyData* output);
