@@ -1,4 +1,5 @@
 set(classes
+  vtkLearnStiffness
   vtkMaterialDeform)
 vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}

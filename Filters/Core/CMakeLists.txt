@@ -2,6 +2,7 @@
 add_library(MaterialDeformCore STATIC
   BlendWeights.cxx
   DualGraph.cxx
+  LearnStiffness.cxx
   MaterialDeformer.cxx
   Shapes.cxx
   SparseSPDSolver.cxx

@@ -3,6 +3,7 @@ add_executable(CoreTests
   TestBlendWeights.cxx
   TestDualGraph.cxx
   TestErrors.cxx
+  TestLearnStiffness.cxx
   TestMaterialDeformer.cxx
   TestReference.cxx
   TestSparseSPDSolver.cxx

@@ -4,13 +4,26 @@ set(python_tests
   TestMaterialDeformPython
   TestMaterialDeformCache
   TestMaterialDeformErrors
-  TestMaterialDeformProgress)
+  TestMaterialDeformProgress
+  TestLearnStiffnessPython
+  TestLearnStiffnessErrors
+  TestLearnStiffnessProgress
+  TestLearnStiffnessCat)
 foreach (name IN LISTS python_tests)
   add_test(NAME MaterialDeform.Python.${name}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
             "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py" "$<TARGET_FILE:MaterialDeformation>")
   set_tests_properties(MaterialDeform.Python.${name} PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback")
 endforeach ()
+
+# LearnStiffness tests write their scratch meshes under the build tree; the cat test exits with
+# 125 (ctest: skipped) when ../shared/data/sumner/cat-poses is absent.
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary")
+foreach (name IN ITEMS TestLearnStiffnessPython TestLearnStiffnessErrors TestLearnStiffnessProgress TestLearnStiffnessCat)
+  set_property(TEST MaterialDeform.Python.${name} APPEND PROPERTY
+    ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary")
+endforeach ()
+set_tests_properties(MaterialDeform.Python.TestLearnStiffnessCat PROPERTIES SKIP_RETURN_CODE 125)
 
 # The same pvpython test with the plugin found through PV_PLUGIN_PATH (no explicit LoadPlugin).
 add_test(NAME MaterialDeform.Python.PluginPath

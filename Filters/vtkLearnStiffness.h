@@ -1,0 +1,131 @@
+/**
+ * @class   vtkLearnStiffness
+ * @brief   learn bending and shear stiffness of a triangle mesh from example poses
+ *
+ * vtkLearnStiffness implements the learning step of Popa, Julius and Sheffer ("Interactive
+ * and Linear Material Aware Deformations", DESIGN.md section 7). For every face i and pose s
+ * it takes the Sumner-Popovic deformation gradient T_si = Ṽ_si V_i⁻¹ and its polar
+ * decomposition T_si = S_si Q_si; the raw bending of a dual edge (i, j) is
+ * max_s ||Q_si − Q_sj||²_F, the raw shear of a face max_s ||S_si − I||²_F. Raw values above
+ * their (100 − Percentile)-th percentile are clamped to it and everything is scaled to
+ * [Epsilon, 1] (1 − (1 − ε) raw / max; raw values <= 1e-12 count as 0, so a rigid or
+ * uniformly scaled pose learns bending exactly 1).
+ *
+ * Input port 0: the reference mesh (vtkPolyData of triangles; vertices and lines are passed
+ * through and get stiffness 1; polygons and strips are an error). Input port 1 (repeatable):
+ * the poses, with the reference's point count and triangles. Either several connections
+ * (each one pose, at the time the pipeline asks for) or exactly one connection whose source
+ * has time steps: then the filter visits every time step itself (one pose per step, in
+ * order), like vtkTemporalStatistics, and its own output has no time.
+ *
+ * Output port 0: the reference mesh with cell data "ShearStiffness" (1 component),
+ * "BendingStiffness" (3 components, one per face edge: component c of a face is its edge
+ * (v_c, v_(c+1) mod 3); the mean of the two faces' values of a shared edge is the dual edge's
+ * value, exactly, as vtkMaterialDeform reads it; boundary slots hold 1) and point data
+ * "BendingStiffness" (mean of the incident dual edges). With Anisotropic on, also cell data
+ * "BendingStiffnessX", "...Y", "...Z" (3 components each): the raw bending split over the
+ * global axes by the rotation vector of Q_si Q_sjᵀ (its squared unit-axis components), on the
+ * isotropic field's scale. Output port 1: the mesh edges as line cells with cell data
+ * "BendingStiffness" (and X/Y/Z with Anisotropic), 1 on boundary edges, for display.
+ *
+ * Errors (no output, never partial arrays): an empty or non-triangle reference, a degenerate
+ * reference face, no pose, a pose with another point count, other triangles or a non-finite
+ * point, a time step that does not load; each message names the pose ("pose 2", or "time 0.5
+ * (step 3 of 9)") and the first offending point or cell.
+ *
+ * @warning The reference and the poses must come from different pipeline outputs in temporal
+ * mode (one output cannot hold two times at once). Changing Percentile, Epsilon or Anisotropic
+ * re-learns from all poses (linear in poses and faces; the cat with 9 poses takes ~60 ms).
+ *
+ * @sa vtkMaterialDeform vtkTemporalStatistics
+ */
+#ifndef vtkLearnStiffness_h
+#define vtkLearnStiffness_h
+
+#include "vtkMaterialDeformFiltersModule.h" // for export macro
+#include "vtkPolyDataAlgorithm.h"
+
+#include <memory> // for std::unique_ptr
+
+class VTKMATERIALDEFORMFILTERS_EXPORT vtkLearnStiffness : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkLearnStiffness* New();
+  vtkTypeMacro(vtkLearnStiffness, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Poses on input port 1 (repeatable). RemoveAllPoses only clears port 1 (the proxy's
+   * clean_command; RemoveAllInputs would also cut the reference).
+   */
+  void AddPoseConnection(vtkAlgorithmOutput* output) { this->AddInputConnection(1, output); }
+  void SetPoseConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  void RemoveAllPoses() { this->RemoveAllInputConnections(1); }
+  ///@}
+
+  ///@{
+  /**
+   * Outlier clamp p in [0, 100]: raw values above their (100 − p)-th percentile (numpy's
+   * linear interpolation) are clamped to it. Default 1 (the paper's 1 %).
+   */
+  vtkSetMacro(Percentile, double);
+  vtkGetMacro(Percentile, double);
+  ///@}
+
+  ///@{
+  /**
+   * The smallest stiffness ε in (0, 1]: values are scaled to [ε, 1]. Default 0.01.
+   */
+  vtkSetMacro(Epsilon, double);
+  vtkGetMacro(Epsilon, double);
+  ///@}
+
+  ///@{
+  /**
+   * Also learn per-axis bending fields BendingStiffnessX/Y/Z. Default off.
+   */
+  vtkSetMacro(Anisotropic, bool);
+  vtkGetMacro(Anisotropic, bool);
+  vtkBooleanMacro(Anisotropic, bool);
+  ///@}
+
+  /**
+   * Number of poses the last successful execution learned from (0 after an error).
+   */
+  int GetNumberOfPosesLearned() const { return this->NumberOfPosesLearned; }
+
+protected:
+  vtkLearnStiffness();
+  ~vtkLearnStiffness() override;
+
+  /**
+   * Watches the temporal sequence: if a requested time step never arrives (its source failed,
+   * so RequestData is not called), reports it and stops the executive's continuation loop,
+   * which would otherwise spin forever.
+   */
+  vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double Percentile = 1.0;
+  double Epsilon = 0.01;
+  bool Anisotropic = false;
+  int NumberOfPosesLearned = 0;
+  int CurrentTimeIndex = 0;   // temporal mode: the step this pass reads
+  bool InSequence = false;    // temporal mode: CONTINUE_EXECUTING was returned
+  bool PassRequested = false; // RequestUpdateExtent ran, RequestData not yet
+  double RequestedTime = 0.0; // the time step of that request
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+
+private:
+  vtkLearnStiffness(const vtkLearnStiffness&) = delete;
+  void operator=(const vtkLearnStiffness&) = delete;
+};
+
+#endif
