@@ -278,6 +278,18 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
       }
     }
   }
+  // Parallel runs: the learned fields are global (percentile, max), so every rank asks for the
+  // whole input; rank 0 learns (RequestData).
+  for (int port = 0; port < 2; ++port)
+  {
+    for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
+    {
+      vtkInformation* info = inputVector[port]->GetInformationObject(c);
+      info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+      info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    }
+  }
   const int steps = NumberOfTimeSteps(inputVector[1]);
   if (steps > 0)
   {
@@ -329,6 +341,23 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     stop(false);
     return 1; // the executive hands downstream an empty output
   };
+
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (outInfo->Has(SDDP::UPDATE_PIECE_NUMBER()) && outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()) > 0)
+  {
+    // Not rank 0 of a parallel run: visit the same steps (upstream may be collective), output
+    // nothing; rank 0 holds the result, like the OBJ reader's output.
+    if (steps > 0 && ++this->CurrentTimeIndex < steps)
+    {
+      request->Set(SDDP::CONTINUE_EXECUTING(), 1);
+      this->InSequence = true;
+      return 1;
+    }
+    stop(true);
+    output->Initialize();
+    edges->Initialize();
+    return 1;
+  }
 
   if (firstPass)
   {

@@ -33,6 +33,9 @@
  * point, a time step that does not load; each message names the pose ("pose 2", or "time 0.5
  * (step 3 of 9)") and the first offending point or cell.
  *
+ * Parallel (pvbatch/pvserver under MPI): every rank requests the whole input (piece 0 of 1),
+ * visits the same steps, and rank 0 learns and holds both outputs; the others are empty.
+ *
  * @warning The reference and the poses must come from different pipeline outputs in temporal
  * mode (one output cannot hold two times at once). Changing Percentile, Epsilon or Anisotropic
  * re-learns from all poses (linear in poses and faces; the cat with 9 poses takes ~60 ms).

@@ -72,8 +72,8 @@
         <SimpleIntInformationHelper/>
         <Documentation>How many poses the last execution learned from (0 after an error); read-only.</Documentation>
       </IntVectorProperty>
-      <OutputPort name="Stiffness" index="0" id="port0"/>
-      <OutputPort name="Edges" index="1" id="port1"/>
+      <OutputPort name="Stiffness" index="0"/>
+      <OutputPort name="Edges" index="1"/>
       <Hints>
         <ShowInMenu category="Material Deformation"/>
       </Hints>

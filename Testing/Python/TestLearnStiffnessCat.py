@@ -65,6 +65,15 @@ readers = [OpenDataFile(f) for f in files]
 learn9 = simple.LearnStiffness(Input=reference, Poses=readers)
 out9 = T.fetch(learn9)
 check(np.array_equal(np.array(out9.CellData["BendingStiffness"]), B), "9 connections give the same fields")
+# The filter alone (the 9 readers keep their outputs): median of 5 re-executions.
+runs = []
+for r in range(5):
+    learn9.Percentile = 1.0 + 0.1 * (r + 1)
+    start = time.perf_counter()
+    learn9.UpdatePipeline()
+    runs.append(time.perf_counter() - start)
+print(f"cat, 9 poses: LearnStiffness alone {np.median(runs) * 1000:.0f} ms (median of 5; readers cached)")
+check(np.median(runs) < 1.0, "the filter alone takes well under a second (benchmark target: 200 ms for the core)")
 
 # Feed into MaterialDeform directly (the array names it reads): a smoke run with two anchors.
 deform = simple.MaterialDeform(Input=learn, Selection=IDSelectionSource(IDs=[0, 10, 0, 9000], FieldType="CELL"))
