@@ -620,4 +620,7 @@ void vtkLearnStiffness::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Anisotropic: " << this->Anisotropic << "\n";
   os << indent << "NumberOfPosesLearned: " << this->NumberOfPosesLearned << "\n";
   os << indent << "CurrentTimeIndex: " << this->CurrentTimeIndex << "\n";
+  os << indent << "InSequence: " << this->InSequence << "\n";
+  os << indent << "PassRequested: " << this->PassRequested << "\n";
+  os << indent << "RequestedTime: " << this->RequestedTime << "\n";
 }

@@ -150,6 +150,35 @@ print(f"deform with learned stiffness: {share:.3f} of the rotation change at the
 check(share > 0.6 and u_share < 0.45, "learned fields: > 60 % of the rotation at the knuckles (34 % of the steps)")
 check(ratio > 3.0 and u_ratio < 1.6, "learned fields: > 3x the rotation per step at the knuckles")
 
+# MaterialDeform reads exactly the learned per-edge values: its blend weights (step 1) equal an
+# independent dense solve of the phi-weighted dual-graph Laplacian with the learned phi, and
+# differ from the same solve with phi perturbed by 1e-3 relative.
+def blend_weights(phi_edges):
+    free = anchor < 0
+    k = 2
+    Lap = np.zeros((len(F), len(F)))
+    keep = ~((anchor[f0] >= 0) & (anchor[f1] >= 0))
+    for i, j, w in zip(f0[keep], f1[keep], phi_edges[keep]):
+        Lap[i, i] += w
+        Lap[j, j] += w
+        Lap[i, j] -= w
+        Lap[j, i] -= w
+    fixed = np.zeros((len(F), k))
+    fixed[anchor >= 0, anchor[anchor >= 0]] = 1.0
+    W = fixed.copy()
+    W[free] = np.linalg.solve(Lap[np.ix_(free, free)], -Lap[np.ix_(free, ~free)] @ fixed[~free])
+    return W
+
+
+d_weights = deform(learn, True)
+d_weights.OutputWeights = 1
+Wd = np.array(fetch(d_weights).CellData["BlendWeights"])
+err = np.abs(Wd - blend_weights(phi)).max()
+err_perturbed = np.abs(Wd - blend_weights(phi * (1 + 1e-3 * np.cos(np.arange(len(phi)))))).max()
+print(f"MaterialDeform blend weights vs a dense solve with the learned phi: {err:.2e} "
+      f"(with phi perturbed by 1e-3: {err_perturbed:.2e})")
+check(err < 1e-10 and err_perturbed > 100 * err, "MaterialDeform's step 1 uses exactly the learned per-edge values")
+
 # ---- 4. rigid and uniformly scaled poses learn no bending (exactly 1 everywhere)
 rng = np.random.default_rng(5)
 rigid = []
