@@ -34,21 +34,22 @@ std::string PointText(const Eigen::RowVector3d& p)
 bool PolarNewton(const Eigen::Matrix3d& T, Eigen::Matrix3d& Q)
 {
   // Quadratic convergence: once a step changes X by <= 1e-9, one more step reaches round-off.
+  // The scaling g only speeds up the first steps; it is switched off once X is close (Higham).
   Eigen::Matrix3d X = T;
-  bool last = false;
+  bool last = false, scaled = true;
   for (int iteration = 0; iteration < 40; ++iteration)
   {
-    const double det = X.determinant();
-    if (!(det > 0.0) || !std::isfinite(det))
-    {
-      return false;
-    }
-    // X^-T = cofactor(X) / det.
+    // X^-T = cofactor(X) / det, det = x0 . (x1 x x2).
     Eigen::Matrix3d cof;
     cof.col(0) = X.col(1).cross(X.col(2));
     cof.col(1) = X.col(2).cross(X.col(0));
     cof.col(2) = X.col(0).cross(X.col(1));
-    const double g = 1.0 / std::cbrt(det);
+    const double det = X.col(0).dot(cof.col(0));
+    if (!(det > 0.0) || !std::isfinite(det))
+    {
+      return false;
+    }
+    const double g = scaled ? 1.0 / std::cbrt(det) : 1.0;
     const Eigen::Matrix3d next = 0.5 * (g * X + cof / (g * det));
     const double change = (next - X).lpNorm<Eigen::Infinity>();
     X = next;
@@ -58,6 +59,7 @@ bool PolarNewton(const Eigen::Matrix3d& T, Eigen::Matrix3d& Q)
       return true;
     }
     last = change <= 1e-9;
+    scaled = scaled && change > 1e-2;
   }
   return false;
 }
