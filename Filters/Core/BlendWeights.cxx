@@ -1,5 +1,7 @@
 #include "BlendWeights.h"
 
+#include "SparseAssembly.h"
+
 #include <numeric>
 #include <sstream>
 
@@ -123,40 +125,53 @@ Report blend_weights(int numFaces,
     return report;
   }
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(duals.size() * 3);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
-  for (size_t d = 0; d < duals.size(); ++d)
+  const auto unknownOf = [&](int f) { return freeIndex[f] >= 0 ? unknown[freeIndex[f]] : -1; };
+  const auto pairs = [&](const auto& emit)
   {
-    const DualEdge& e = duals[d];
-    const int f0 = e.face[0], f1 = e.face[1];
-    if (!active(f0) || !active(f1))
+    for (const DualEdge& e : duals)
     {
-      continue;
+      if (active(e.face[0]) && active(e.face[1]))
+      {
+        const int i0 = unknownOf(e.face[0]), i1 = unknownOf(e.face[1]);
+        if (i0 >= 0 && i1 >= 0 && i0 != i1)
+        {
+          emit(std::max(i0, i1), std::min(i0, i1));
+        }
+      }
     }
-    const int i0 = freeIndex[f0] >= 0 ? unknown[freeIndex[f0]] : -1;
-    const int i1 = freeIndex[f1] >= 0 ? unknown[freeIndex[f1]] : -1;
-    const double w = bending[static_cast<Eigen::Index>(d)];
-    if (i0 >= 0 && i1 >= 0)
+  };
+  const auto values = [&](const auto& add)
+  {
+    for (size_t d = 0; d < duals.size(); ++d)
     {
-      triplets.emplace_back(i0, i0, w);
-      triplets.emplace_back(i1, i1, w);
-      triplets.emplace_back(std::max(i0, i1), std::min(i0, i1), -w);
+      const DualEdge& e = duals[d];
+      const int f0 = e.face[0], f1 = e.face[1];
+      if (!active(f0) || !active(f1))
+      {
+        continue;
+      }
+      const int i0 = unknownOf(f0), i1 = unknownOf(f1);
+      const double w = bending[static_cast<Eigen::Index>(d)];
+      if (i0 >= 0 && i1 >= 0)
+      {
+        add(i0, i0, w);
+        add(i1, i1, w);
+        add(std::max(i0, i1), std::min(i0, i1), -w);
+      }
+      else if (i0 >= 0)
+      {
+        add(i0, i0, w);
+        rhs(i0, anchorOfFace[f1]) += w;
+      }
+      else if (i1 >= 0)
+      {
+        add(i1, i1, w);
+        rhs(i1, anchorOfFace[f0]) += w;
+      }
     }
-    else if (i0 >= 0)
-    {
-      triplets.emplace_back(i0, i0, w);
-      rhs(i0, anchorOfFace[f1]) += w;
-    }
-    else if (i1 >= 0)
-    {
-      triplets.emplace_back(i1, i1, w);
-      rhs(i1, anchorOfFace[f0]) += w;
-    }
-  }
-  SparseMatrix L(numUnknowns, numUnknowns);
-  L.setFromTriplets(triplets.begin(), triplets.end());
-  triplets = {};
+  };
+  SparseMatrix L = assemble_lower(numUnknowns, pairs, values);
   if (progress && !progress(0.2))
   {
     report.aborted = true;
@@ -172,7 +187,16 @@ Report blend_weights(int numFaces,
     report.aborted = true;
     return report.fail("aborted");
   }
+  Eigen::MatrixXd x = rhs;
+  solver.solve(x);
+  // One step of iterative refinement. With uniform stiffness the Laplacian's entries are small
+  // integers, which an LDL^T factorization happens to treat more exactly than the LL^T one of
+  // the solver (measured on a 60k-face torus: 1e-11 against 1e-13 from the exact weights); one
+  // step gives back more than the difference (5e-14) for one more back-substitution.
+  rhs -= L.selfadjointView<Eigen::Lower>() * x;
   solver.solve(rhs);
+  rhs += x;
+  L = SparseMatrix();
   for (int f = 0; f < numFaces; ++f)
   {
     const int i = freeIndex[f];

@@ -7,15 +7,26 @@ add_library(MaterialDeformCore STATIC
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx
+  SupernodalKernels.cxx
   Transforms.cxx)
 set_target_properties(MaterialDeformCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(MaterialDeformCore PUBLIC cxx_std_17)
 target_include_directories(MaterialDeformCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(MaterialDeformCore PUBLIC Eigen3::Eigen)
+# The factorization's dense kernels once more for AVX2 + FMA, chosen at run time by CPU.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx2 -mfma" MATERIALDEFORM_COMPILER_HAS_AVX2)
+if (MATERIALDEFORM_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_sources(MaterialDeformCore PRIVATE SupernodalKernelsAVX2.cxx)
+  set_source_files_properties(SupernodalKernelsAVX2.cxx PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  target_compile_definitions(MaterialDeformCore PRIVATE MDCORE_HAVE_AVX2_KERNELS)
+endif ()
 if (MATERIALDEFORM_USE_CHOLMOD)
   find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
   find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+  # SuiteSparse's AMD (a CHOLMOD dependency) orders the built-in backend's factorizations too.
+  find_library(AMD_LIBRARY amd REQUIRED)
   target_include_directories(MaterialDeformCore PRIVATE "${CHOLMOD_INCLUDE_DIR}")
-  target_link_libraries(MaterialDeformCore PRIVATE "${CHOLMOD_LIBRARY}")
+  target_link_libraries(MaterialDeformCore PRIVATE "${CHOLMOD_LIBRARY}" "${AMD_LIBRARY}")
   target_compile_definitions(MaterialDeformCore PRIVATE MDCORE_HAVE_CHOLMOD)
 endif ()

@@ -1,13 +1,19 @@
 #include "MaterialDeformer.h"
 
+#include "SparseAssembly.h"
 #include "Stiffness.h"
+#include "SupernodalKernels.h"
 
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <future>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 namespace mdcore
 {
@@ -33,68 +39,97 @@ std::string cat(const Parts&... parts)
 }
 
 // Step 2's normal matrix: per energy face, K = psi B B^T with B the hat-function gradients
-// of its points (rows of E+ and minus their sum). L gets the free-by-free lower triangle;
-// LFixed (if given) the free-by-fixed block, gradient (if given) the psi-scaled rows of E+.
-void assemble_normal_matrix(const DeformProblem& P,
+// of its points (rows of E+ and minus their sum). Returns the free-by-free lower triangle;
+// LFixed (if given) gets the free-by-fixed block, gradient (if given) the psi-scaled rows g1,
+// g2 of E+ as six planes of #energy faces (g1x, g1y, g1z, g2x, g2y, g2z).
+SparseMatrix assemble_normal_matrix(const DeformProblem& P,
   const std::vector<int>& energyFace,
   const std::vector<int>& unknown,
+  int numFree,
   const std::vector<int>& fixedColumn,
-  SparseMatrix& L,
   SparseMatrix* LFixed,
-  std::vector<Eigen::Matrix<double, 2, 3>>* gradient)
+  std::vector<double>* gradient)
 {
+  const size_t numEnergy = energyFace.size();
   if (gradient)
   {
-    gradient->resize(energyFace.size());
+    gradient->resize(6 * numEnergy);
   }
-  std::vector<Eigen::Triplet<double>> freeTriplets, fixedTriplets;
-  freeTriplets.reserve(energyFace.size() * 6);
-  for (size_t e = 0; e < energyFace.size(); ++e)
+  const auto pairs = [&](const auto& emit)
   {
-    const int f = energyFace[e];
-    Eigen::Matrix<double, 3, 2> E;
-    E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
-    E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
-    const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
-    if (gradient)
+    for (const int f : energyFace)
     {
-      (*gradient)[e] = P.shear[f] * pinv;
-    }
-    Eigen::Matrix3d B; // rows: hat-function gradients of the face's points a, b, c
-    B.row(0) = -pinv.row(0) - pinv.row(1);
-    B.row(1) = pinv.row(0);
-    B.row(2) = pinv.row(1);
-    const Eigen::Matrix3d K = P.shear[f] * (B * B.transpose());
-    for (int r = 0; r < 3; ++r)
-    {
-      const int ur = unknown[P.faces(f, r)];
-      if (ur < 0)
+      const int u[3] = { unknown[P.faces(f, 0)], unknown[P.faces(f, 1)], unknown[P.faces(f, 2)] };
+      for (int r = 0; r < 3; ++r)
       {
-        continue;
-      }
-      for (int s = 0; s < 3; ++s)
-      {
-        const int ps = P.faces(f, s);
-        const int us = unknown[ps];
-        if (us >= 0)
+        for (int s = 0; s < 3; ++s)
         {
-          if (ur >= us)
+          if (u[s] >= 0 && u[r] > u[s])
           {
-            freeTriplets.emplace_back(ur, us, K(r, s));
+            emit(u[r], u[s]);
           }
         }
-        else if (LFixed)
+      }
+    }
+  };
+  std::vector<Eigen::Triplet<double>> fixedTriplets;
+  const auto values = [&](const auto& add)
+  {
+    for (size_t e = 0; e < energyFace.size(); ++e)
+    {
+      const int f = energyFace[e];
+      Eigen::Matrix<double, 3, 2> E;
+      E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
+      E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
+      const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
+      if (gradient)
+      {
+        // planes g1x, g1y, g1z, g2x, g2y, g2z
+        for (int row = 0; row < 2; ++row)
         {
-          fixedTriplets.emplace_back(ur, fixedColumn[ps], K(r, s));
+          for (int c = 0; c < 3; ++c)
+          {
+            (*gradient)[(3 * row + c) * numEnergy + e] = P.shear[f] * pinv(row, c);
+          }
+        }
+      }
+      Eigen::Matrix3d B; // rows: hat-function gradients of the face's points a, b, c
+      B.row(0) = -pinv.row(0) - pinv.row(1);
+      B.row(1) = pinv.row(0);
+      B.row(2) = pinv.row(1);
+      const Eigen::Matrix3d K = P.shear[f] * (B * B.transpose());
+      for (int r = 0; r < 3; ++r)
+      {
+        const int ur = unknown[P.faces(f, r)];
+        if (ur < 0)
+        {
+          continue;
+        }
+        for (int s = 0; s < 3; ++s)
+        {
+          const int ps = P.faces(f, s);
+          const int us = unknown[ps];
+          if (us >= 0)
+          {
+            if (ur >= us)
+            {
+              add(ur, us, K(r, s));
+            }
+          }
+          else if (LFixed)
+          {
+            fixedTriplets.emplace_back(ur, fixedColumn[ps], K(r, s));
+          }
         }
       }
     }
-  }
-  L.setFromTriplets(freeTriplets.begin(), freeTriplets.end());
+  };
+  SparseMatrix L = assemble_lower(numFree, pairs, values);
   if (LFixed)
   {
     LFixed->setFromTriplets(fixedTriplets.begin(), fixedTriplets.end());
   }
+  return L;
 }
 } // namespace
 
@@ -201,30 +236,94 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
   }
 
-  // ---- step 1
+  // ---- steps 1 and 2 are independent until deform(): step 1 (blend weights) runs on a
+  // second thread while this one does step 2. The progress callback is only ever called from
+  // this thread; an abort is passed on to step 1 through a flag.
   if (!step(0.0))
   {
     return report;
   }
-  Report blendReport = blend_weights(m,
-    P.duals,
-    P.bending,
-    P.anchorOfFace,
-    k,
-    P.region,
-    P.faceLabel,
-    this->W,
-    [&](double f) { return !progress || progress(0.45 * f); });
-  report.warnings.insert(report.warnings.end(), blendReport.warnings.begin(), blendReport.warnings.end());
-  if (!blendReport.ok)
+  std::atomic<bool> abortRequested{ false };
+  std::atomic<double> weightsFraction{ 0.0 };
+  double positionsFraction = 0.0;
+  bool aborted = false;
+  const auto positionsStep = [&](double fraction)
   {
-    report.aborted = blendReport.aborted;
-    return report.fail(blendReport.error);
+    positionsFraction = fraction;
+    if (!aborted && progress && !progress(0.45 * weightsFraction.load() + 0.55 * positionsFraction))
+    {
+      aborted = true;
+      abortRequested = true;
+    }
+    return !aborted;
+  };
+  const bool concurrent = std::thread::hardware_concurrency() > 1;
+  std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
+    [&]()
+    {
+      return blend_weights(m,
+        P.duals,
+        P.bending,
+        P.anchorOfFace,
+        k,
+        P.region,
+        P.faceLabel,
+        this->W,
+        [&](double f)
+        {
+          weightsFraction = f;
+          return !abortRequested.load();
+        });
+    });
+  Report positions = this->prepare_positions(positionsStep);
+  if (concurrent)
+  {
+    while (weights.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
+    {
+      positionsStep(positionsFraction);
+    }
   }
-  if (!step(0.45))
+  const Report blendReport = weights.get();
+  // The outcome is that of running step 1, then step 2.
+  report.warnings.insert(report.warnings.end(), blendReport.warnings.begin(), blendReport.warnings.end());
+  if (!blendReport.ok || aborted || positions.aborted)
+  {
+    report.aborted = blendReport.aborted || aborted || positions.aborted;
+    return report.fail(report.aborted ? std::string("aborted") : blendReport.error);
+  }
+  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
+  if (!positions.ok)
+  {
+    return report.fail(positions.error);
+  }
+  // The energy faces' weights, anchor by anchor (deform()'s blend runs over them in order).
+  const size_t numEnergy = this->EnergyFace.size();
+  this->EnergyWeight.resize(static_cast<size_t>(k) * numEnergy);
+  for (int b = 0; b < k; ++b)
+  {
+    for (size_t e = 0; e < numEnergy; ++e)
+    {
+      this->EnergyWeight[b * numEnergy + e] = this->W(this->EnergyFace[e], b);
+    }
+  }
+  if (!step(1.0))
   {
     return report;
   }
+  ++this->Stats.factorizations;
+  this->IsPrepared = true;
+  return report;
+}
+
+Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& step)
+{
+  Report report;
+  const DeformProblem& P = this->Problem;
+  const int n = static_cast<int>(P.rest.rows());
+  const int m = static_cast<int>(P.faces.rows());
+  const int k = P.numAnchors;
+  const auto label = [&](int f) { return P.faceLabel.empty() ? static_cast<long long>(f) : P.faceLabel[f]; };
+  const auto active = [&](int f) { return P.region.empty() || P.region[f] != 0; };
 
   // ---- step 2 set-up: degenerate faces, point roles, components
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
@@ -477,9 +576,10 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
       this->PointFix[g.anchorPoints.front()] = Fix::Rest;
     }
   }
-  if (!step(0.55))
+  if (!step(0.3))
   {
-    return report;
+    report.aborted = true;
+    return report.fail("aborted");
   }
 
   // ---- step 2 normal matrix
@@ -501,20 +601,30 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
   }
   const int numFree = static_cast<int>(this->FreePoint.size());
-  SparseMatrix L(numFree, numFree);
   this->LFixed.resize(numFree, static_cast<Eigen::Index>(this->FixedPoint.size()));
-  assemble_normal_matrix(P, this->EnergyFace, this->Unknown, fixedColumn, L, &this->LFixed, &this->Gradient);
+  SparseMatrix L =
+    assemble_normal_matrix(P, this->EnergyFace, this->Unknown, numFree, fixedColumn, &this->LFixed, &this->Gradient);
+  this->EnergyUnknown.resize(3 * this->EnergyFace.size());
+  for (size_t e = 0; e < this->EnergyFace.size(); ++e)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      this->EnergyUnknown[3 * e + c] = this->Unknown[P.faces(this->EnergyFace[e], c)];
+    }
+  }
   this->Solver = SparseSPDSolver();
   if (numFree > 0)
   {
-    if (!step(0.65))
+    if (!step(0.5))
     {
-      return report;
+      report.aborted = true;
+      return report.fail("aborted");
     }
     if (!this->Solver.factorize(L))
     {
       return report.fail("position system: " + this->Solver.error());
     }
+    L = SparseMatrix(); // the factor has its own copy
   }
   this->Rhs.resize(numFree, 3);
   this->Stats.freePoints = numFree;
@@ -524,21 +634,23 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     this->Stats.freeFaces += (active(f) && P.anchorOfFace[f] < 0) ? 1 : 0;
   }
   this->Stats.factorNonZeros = this->Solver.factorNonZeros();
-  ++this->Stats.factorizations;
-  this->IsPrepared = true;
-  step(1.0);
+  if (!step(1.0))
+  {
+    report.aborted = true;
+    return report.fail("aborted");
+  }
   return report;
 }
 
 SparseMatrix MaterialDeformer::positionMatrix() const
 {
-  const int numFree = static_cast<int>(this->FreePoint.size());
-  SparseMatrix L(numFree, numFree);
-  if (this->IsPrepared)
+  if (!this->IsPrepared)
   {
-    assemble_normal_matrix(this->Problem, this->EnergyFace, this->Unknown, {}, L, nullptr, nullptr);
+    return SparseMatrix(
+      static_cast<Eigen::Index>(this->FreePoint.size()), static_cast<Eigen::Index>(this->FreePoint.size()));
   }
-  return L;
+  return assemble_normal_matrix(
+    this->Problem, this->EnergyFace, this->Unknown, static_cast<int>(this->FreePoint.size()), {}, nullptr, nullptr);
 }
 
 void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog, std::vector<LogTransform>& faceLog) const
@@ -570,9 +682,35 @@ void MaterialDeformer::solve_positions(const std::vector<LogTransform>& faceLog,
   const std::vector<AnchorTransform>& transforms,
   Points& out)
 {
+  this->solve_positions_with(
+    [&](const int* faces, int count, double* rx, double* ry, double* rz, double* logScale)
+    {
+      for (int i = 0; i < count; ++i)
+      {
+        const LogTransform& l = faceLog[faces[i]];
+        rx[i] = l.rotationVector[0];
+        ry[i] = l.rotationVector[1];
+        rz[i] = l.rotationVector[2];
+        logScale[i] = l.logScale;
+      }
+    },
+    transforms,
+    out);
+}
+
+template<typename LogOfFace>
+void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
+  const std::vector<AnchorTransform>& transforms,
+  Points& out)
+{
   const DeformProblem& P = this->Problem;
   out = P.rest;
   // Pinned targets: c_a + t_a + T_a (x - c_a), averaged over the pinned anchors owning x.
+  std::vector<Eigen::Matrix3d> anchorMatrix(transforms.size());
+  for (size_t a = 0; a < transforms.size(); ++a)
+  {
+    anchorMatrix[a] = this->PinnedPoint.empty() ? Eigen::Matrix3d::Identity() : transform_matrix(transforms[a]);
+  }
   for (size_t i = 0; i < this->PinnedPoint.size(); ++i)
   {
     const int p = this->PinnedPoint[i];
@@ -581,7 +719,7 @@ void MaterialDeformer::solve_positions(const std::vector<LogTransform>& faceLog,
     {
       const int a = this->PinnedAnchor[j];
       const Eigen::Vector3d& c = this->AnchorCentroid[a];
-      target += c + transforms[a].translation + transform_matrix(transforms[a]) * (P.rest.row(p).transpose() - c);
+      target += c + transforms[a].translation + anchorMatrix[a] * (P.rest.row(p).transpose() - c);
     }
     out.row(p) = target.transpose() / static_cast<double>(this->PinnedStart[i + 1] - this->PinnedStart[i]);
   }
@@ -591,35 +729,37 @@ void MaterialDeformer::solve_positions(const std::vector<LogTransform>& faceLog,
     return;
   }
   // Right-hand side: sum over faces of psi B_i T_i^T, rows scattered to the face's points.
+  // T_i g = s_i (g + a r x g + b r x (r x g)) (Rodrigues on the two gradient rows; the same
+  // as exp_transform(faceLog[f]) * g up to rounding, without forming the matrix).
   this->Rhs.setZero();
-  for (size_t e = 0; e < this->EnergyFace.size(); ++e)
+  double* rhs = this->Rhs.data();
+  // A chunk of faces at a time: their log transforms gathered (or blended), then the kernel
+  // (whose trigonometry and arithmetic vectorize) adds them to the right-hand side.
+  constexpr int Chunk = kernels::FaceChunk;
+  alignas(32) double rx[Chunk], ry[Chunk], rz[Chunk], logScale[Chunk];
+  const kernels::Table& K = kernels::kernels();
+  const int numEnergy = static_cast<int>(this->EnergyFace.size());
+  for (int e0 = 0; e0 < numEnergy; e0 += Chunk)
   {
-    const int f = this->EnergyFace[e];
-    const Eigen::Matrix3d T = exp_transform(faceLog[f]);
-    const Eigen::Vector3d r1 = T * this->Gradient[e].row(0).transpose();
-    const Eigen::Vector3d r2 = T * this->Gradient[e].row(1).transpose();
-    const int ua = this->Unknown[P.faces(f, 0)], ub = this->Unknown[P.faces(f, 1)], uc = this->Unknown[P.faces(f, 2)];
-    if (ua >= 0)
-    {
-      this->Rhs.row(ua) -= (r1 + r2).transpose();
-    }
-    if (ub >= 0)
-    {
-      this->Rhs.row(ub) += r1.transpose();
-    }
-    if (uc >= 0)
-    {
-      this->Rhs.row(uc) += r2.transpose();
-    }
+    const int count = std::min(Chunk, numEnergy - e0);
+    logOf(this->EnergyFace.data() + e0, count, rx, ry, rz, logScale);
+    const double* g = this->Gradient.data() + e0;
+    const double* planes[6] = {
+      g, g + numEnergy, g + 2 * numEnergy, g + 3 * numEnergy, g + 4 * numEnergy, g + 5 * numEnergy
+    };
+    K.face_rhs(count, rx, ry, rz, logScale, planes, this->EnergyUnknown.data() + 3 * e0, rhs);
   }
-  if (!this->FixedPoint.empty())
+  // Minus the fixed points' columns of the normal matrix times their positions.
+  for (Eigen::Index j = 0; j < this->LFixed.outerSize(); ++j)
   {
-    Eigen::MatrixX3d fixedValues(this->FixedPoint.size(), 3);
-    for (size_t j = 0; j < this->FixedPoint.size(); ++j)
+    const auto x = out.row(this->FixedPoint[j]);
+    for (SparseMatrix::InnerIterator it(this->LFixed, j); it; ++it)
     {
-      fixedValues.row(j) = out.row(this->FixedPoint[j]);
+      double* row = rhs + 3 * it.row();
+      row[0] -= it.value() * x[0];
+      row[1] -= it.value() * x[1];
+      row[2] -= it.value() * x[2];
     }
-    this->Rhs -= this->LFixed * fixedValues;
   }
   this->Solver.solve3(this->Rhs);
   for (size_t i = 0; i < this->FreePoint.size(); ++i)
@@ -666,9 +806,34 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms, 
     }
     anchorLog[a] = log_transform(transforms[a]);
   }
-  std::vector<LogTransform> faceLog;
-  this->blend(anchorLog, faceLog);
-  this->solve_positions(faceLog, transforms, out);
+  // blend() fused into the right-hand side's loop (no per-face array), from the energy faces'
+  // weights. An anchor face's weights are exactly one-hot, so the weighted sum gives exactly
+  // its anchor's transform.
+  const int numEnergy = static_cast<int>(this->EnergyFace.size());
+  const double* weights = this->EnergyWeight.data();
+  this->solve_positions_with(
+    [&](const int* faces, int count, double* rx, double* ry, double* rz, double* logScale)
+    {
+      const Eigen::Index e0 = faces - this->EnergyFace.data();
+      for (int i = 0; i < count; ++i)
+      {
+        rx[i] = ry[i] = rz[i] = logScale[i] = 0.0;
+      }
+      for (int b = 0; b < k; ++b)
+      {
+        const double* w = weights + b * static_cast<Eigen::Index>(numEnergy) + e0;
+        const LogTransform& l = anchorLog[b];
+        for (int i = 0; i < count; ++i)
+        {
+          rx[i] += w[i] * l.rotationVector[0];
+          ry[i] += w[i] * l.rotationVector[1];
+          rz[i] += w[i] * l.rotationVector[2];
+          logScale[i] += w[i] * l.logScale;
+        }
+      }
+    },
+    transforms,
+    out);
   return report;
 }
 } // namespace mdcore

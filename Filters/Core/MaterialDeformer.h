@@ -72,6 +72,14 @@ public:
   SparseMatrix positionMatrix() const;
 
 private:
+  /// Step 2 of prepare() (DESIGN.md section 4): point roles, normal matrix, factorization.
+  /// step(fraction of this step) returns false to abort.
+  Report prepare_positions(const std::function<bool(double)>& step);
+  /// solve_positions with logOf(faces, count, rx, ry, rz, logScale): the log transforms of
+  /// faces[0, count) (rotation vector components and log scale).
+  template<typename LogOfFace>
+  void solve_positions_with(const LogOfFace& logOf, const std::vector<AnchorTransform>& transforms, Points& out);
+
   DeformProblem Problem;
   bool IsPrepared = false;
   DeformerStatistics Stats;
@@ -81,9 +89,11 @@ private:
 
   // Step 2: per energy face, its points and psi-scaled hat gradients g1, g2 (rows of E+).
   std::vector<int> EnergyFace;
-  std::vector<Eigen::Matrix<double, 2, 3>> Gradient;
-  std::vector<int> Unknown;   ///< #V: index among free points, or -1
-  std::vector<int> FreePoint; ///< free point ids in unknown order
+  std::vector<double> Gradient;     ///< planes g1x, g1y, g1z, g2x, g2y, g2z of #energy faces
+  std::vector<double> EnergyWeight; ///< planes (one per anchor) of the energy faces' weights
+  std::vector<int> EnergyUnknown;   ///< per energy face, Unknown of its three points
+  std::vector<int> Unknown;         ///< #V: index among free points, or -1
+  std::vector<int> FreePoint;       ///< free point ids in unknown order
   enum class Fix : char
   {
     Unused, ///< in no active face: keeps its rest position

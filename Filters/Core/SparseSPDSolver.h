@@ -7,18 +7,20 @@
 
 namespace mdcore
 {
-/// Factor A = P^T L D L^T P once, then solve for many right-hand sides.
-/// The default backend is Eigen's SimplicialLDLT (AMD ordering) with a fused 3-column
-/// back-substitution: x, y and z travel through the factor together in one pass, which is
-/// what makes an interactive update cheap. CHOLMOD (supernodal) is available when the
-/// core was built with SuiteSparse; the benchmark compares them.
+/// Factor P A P^T = L L^T once, then solve for many right-hand sides.
+/// The default backend is built in: a fill-reducing ordering (AMD), a supernodal left-looking
+/// Cholesky factorization with dense (Eigen) kernels, and a fused 3-column back-substitution
+/// (x, y and z travel through the factor together in one pass, which is what makes an
+/// interactive update cheap). CHOLMOD (supernodal, through Eigen's wrapper) is available when
+/// the core was built with SuiteSparse; the benchmark compares the two.
 class SparseSPDSolver
 {
 public:
   enum class Backend
   {
-    SimplicialLDLT,
-    Cholmod
+    Builtin,
+    Cholmod,
+    SimplicialLDLT = Builtin ///< former name of the built-in backend
   };
 
   /// backend: defaults to default_backend().
@@ -47,7 +49,8 @@ public:
   void solve(Eigen::MatrixXd& B) const;
 
   Eigen::Index size() const { return this->Size; }
-  /// Non-zeros of the factor L (fill-in), for the benchmark's memory column.
+  /// Entries stored for the factor L (fill-in, including the explicit zeros of the
+  /// supernodal blocks' lower trapezoids), for the benchmark; -1 if the backend does not say.
   Eigen::Index factorNonZeros() const;
   const std::string& error() const { return this->Error; }
   Backend backend() const { return this->Kind; }

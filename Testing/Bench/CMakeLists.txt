@@ -1,0 +1,5 @@
+# Performance benchmark of the VTK-free core (run it by hand on a Release build; it is not a
+# timed test). Bench.Smoke only checks that the smallest cases run.
+add_executable(bench bench.cxx)
+target_link_libraries(bench PRIVATE MaterialDeformCore)
+add_test(NAME Bench.Smoke COMMAND bench --max-faces 3000 --updates 2)

@@ -1,0 +1,565 @@
+// Benchmark of the VTK-free core: preparation (blend weights + both factorizations), interactive
+// update (deform() with changed transforms only), the bare fused 3-column back-substitution on
+// the same factor, Eigen's own SimplicialLDLT 3-column solve of the same matrix, and peak memory.
+// Every (mesh, backend) case runs in a fresh child process so that VmHWM is that case's own.
+//
+//   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]
+
+#include "MaterialDeformer.h"
+#include "Shapes.h"
+
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? NAN : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+/// VmHWM (peak resident set) of this process in MiB, or -1.
+double peak_rss_mb()
+{
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+  {
+    if (line.rfind("VmHWM:", 0) == 0)
+    {
+      return std::atof(line.c_str() + 6) / 1024.0; // kB
+    }
+  }
+  return -1.0;
+}
+
+/// Minimal OBJ reader: 'v x y z' and 'f a b c' (1-based, 'a/t/n' and 'a//n' forms, negative
+/// indices relative to the end); polygons are fanned. Returns false if the file is unreadable.
+bool read_obj(const std::string& path, mdcore::TriangleMesh& mesh, std::string& why)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    why = "cannot open " + path;
+    return false;
+  }
+  std::vector<double> v;
+  std::vector<int> f;
+  std::string line;
+  while (std::getline(in, line))
+  {
+    if (line.size() < 2 || line[1] != ' ' || (line[0] != 'v' && line[0] != 'f'))
+    {
+      continue;
+    }
+    std::istringstream s(line.substr(2));
+    if (line[0] == 'v')
+    {
+      double x, y, z;
+      if (!(s >> x >> y >> z))
+      {
+        why = "bad vertex line: " + line;
+        return false;
+      }
+      v.insert(v.end(), { x, y, z });
+      continue;
+    }
+    std::vector<int> poly;
+    std::string token;
+    while (s >> token)
+    {
+      const int i = std::atoi(token.c_str()); // stops at the first '/'
+      const int numV = static_cast<int>(v.size() / 3);
+      poly.push_back(i > 0 ? i - 1 : numV + i);
+    }
+    if (poly.size() < 3)
+    {
+      why = "bad face line: " + line;
+      return false;
+    }
+    for (size_t j = 1; j + 1 < poly.size(); ++j)
+    {
+      f.insert(f.end(), { poly[0], poly[j], poly[j + 1] });
+    }
+  }
+  mesh.V = Eigen::Map<mdcore::Points>(v.data(), static_cast<Eigen::Index>(v.size() / 3), 3);
+  mesh.F = Eigen::Map<mdcore::Faces>(f.data(), static_cast<Eigen::Index>(f.size() / 3), 3);
+  for (Eigen::Index i = 0; i < mesh.F.size(); ++i)
+  {
+    if (mesh.F.data()[i] < 0 || mesh.F.data()[i] >= mesh.V.rows())
+    {
+      why = "face index out of range";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The `count` faces whose centroids are nearest to face `seed`'s centroid get anchor id `a`.
+void grow_patch(const Eigen::MatrixX3d& centroid, int seed, int count, int a, Eigen::VectorXi& anchorOfFace)
+{
+  std::vector<std::pair<double, int>> d;
+  d.reserve(static_cast<size_t>(centroid.rows()));
+  for (int f = 0; f < centroid.rows(); ++f)
+  {
+    if (anchorOfFace[f] < 0)
+    {
+      d.emplace_back((centroid.row(f) - centroid.row(seed)).squaredNorm(), f);
+    }
+  }
+  count = std::min<int>(count, static_cast<int>(d.size()));
+  std::nth_element(d.begin(), d.begin() + (count - 1), d.end());
+  for (int i = 0; i < count; ++i)
+  {
+    anchorOfFace[d[i].second] = a;
+  }
+}
+
+struct Row
+{
+  std::map<std::string, std::string> kv;
+  std::string get(const std::string& key, const std::string& fallback = "-") const
+  {
+    auto it = kv.find(key);
+    return it == kv.end() ? fallback : it->second;
+  }
+};
+
+const char* backend_name(mdcore::SparseSPDSolver::Backend b)
+{
+  return b == mdcore::SparseSPDSolver::Backend::Cholmod ? "cholmod" : "builtin";
+}
+
+/// One case, in the child process: prints "key=value" lines on stdout.
+int run_case(const std::string& spec, const std::string& backend, int updates)
+{
+  using mdcore::SparseSPDSolver;
+  const SparseSPDSolver::Backend kind =
+    backend == "cholmod" ? SparseSPDSolver::Backend::Cholmod : SparseSPDSolver::Backend::Builtin;
+  if (!SparseSPDSolver::set_default_backend(kind))
+  {
+    std::cout << "error=backend " << backend << " not in this build\n";
+    return 1;
+  }
+  mdcore::TriangleMesh mesh;
+  if (spec.rfind("torus:", 0) == 0)
+  {
+    const int nv = std::atoi(spec.c_str() + 6);
+    mesh = mdcore::make_torus(3.0, 1.0, 3 * nv, nv); // square quads: 2 pi R / nu = 2 pi r / nv
+  }
+  else if (spec.rfind("obj:", 0) == 0)
+  {
+    std::string why;
+    if (!read_obj(spec.substr(4), mesh, why))
+    {
+      std::cout << "error=" << why << "\n";
+      return 1;
+    }
+  }
+  const int m = static_cast<int>(mesh.F.rows());
+
+  // Two small opposite patches: around the faces of smallest and largest centroid x.
+  Eigen::MatrixX3d centroid(m, 3);
+  for (int f = 0; f < m; ++f)
+  {
+    centroid.row(f) = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0;
+  }
+  int lo = 0, hi = 0;
+  for (int f = 0; f < m; ++f)
+  {
+    lo = centroid(f, 0) < centroid(lo, 0) ? f : lo;
+    hi = centroid(f, 0) > centroid(hi, 0) ? f : hi;
+  }
+  const int patch = std::max(6, m / 200);
+  mdcore::DeformProblem problem;
+  problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
+  grow_patch(centroid, lo, patch, 0, problem.anchorOfFace);
+  grow_patch(centroid, hi, patch, 1, problem.anchorOfFace);
+  problem.numAnchors = 2;
+  problem.pinned = { 1, 0 }; // anchor 0 pinned, anchor 1 rotated
+  auto t = Clock::now();
+  problem.duals = mdcore::dual_edges(mesh.F, static_cast<int>(mesh.V.rows()));
+  const double dualMs = ms_since(t);
+  problem.rest = mesh.V;
+  problem.faces = mesh.F;
+  problem.shear = Eigen::VectorXd::Ones(m);
+  problem.bending = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(problem.duals.size()));
+  mesh = {};
+  centroid.resize(0, 3);
+
+  // Preparation: blend weights and both factorizations (the deformer runs the two steps on
+  // two threads when the machine has more than one core).
+  mdcore::MaterialDeformer deformer;
+  t = Clock::now();
+  const mdcore::Report report = deformer.prepare(std::move(problem));
+  const double prepareMs = ms_since(t);
+  if (!report.ok)
+  {
+    std::cout << "error=prepare: " << report.error << "\n";
+    return 1;
+  }
+
+  // Updates: only the rotated anchor's angle changes between calls.
+  std::vector<mdcore::AnchorTransform> transforms(2);
+  transforms[1].axis = Eigen::Vector3d(0.0, 1.0, 1.0);
+  mdcore::Points out;
+  std::vector<double> updateMs;
+  for (int i = 0; i <= updates; ++i)
+  {
+    transforms[1].angleDegrees = 20.0 + 3.0 * i;
+    t = Clock::now();
+    const mdcore::Report r = deformer.deform(transforms, out);
+    const double dt = ms_since(t);
+    if (!r.ok || !out.allFinite())
+    {
+      std::cout << "error=deform: " << (r.ok ? "non-finite result" : r.error) << "\n";
+      return 1;
+    }
+    if (i > 0) // the first call is a warm-up
+    {
+      updateMs.push_back(dt);
+    }
+  }
+
+  // Bare fused 3-column back-substitution on the deformer's own factor.
+  const SparseSPDSolver& solver = deformer.positionSolver();
+  const Eigen::Index n = solver.size();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  mdcore::Points rhs(n, 3);
+  for (Eigen::Index i = 0; i < rhs.size(); ++i)
+  {
+    rhs.data()[i] = uniform(rng);
+  }
+  mdcore::Points x;
+  std::vector<double> bareMs;
+  for (int i = 0; i <= updates; ++i)
+  {
+    x = rhs;
+    t = Clock::now();
+    solver.solve3(x);
+    const double dt = ms_since(t);
+    if (i > 0)
+    {
+      bareMs.push_back(dt);
+    }
+  }
+  const double peak = peak_rss_mb(); // everything the deformer needs, before the comparison
+
+  // Re-preparation in the now warm process (as when the anchor selection changes in a
+  // session): the median of two more prepare() calls on the same deformer.
+  std::vector<double> reprepareMs;
+  for (int i = 0; i < 2; ++i)
+  {
+    mdcore::DeformProblem again = deformer.problem();
+    t = Clock::now();
+    const mdcore::Report r = deformer.prepare(std::move(again));
+    reprepareMs.push_back(ms_since(t));
+    if (!r.ok)
+    {
+      std::cout << "error=re-prepare: " << r.error << "\n";
+      return 1;
+    }
+  }
+
+  // Eigen's own SimplicialLDLT on the same matrix, 3 columns (column-major) per solve.
+  double eigenMs = NAN, eigenFactorMs = NAN, relDiff = NAN;
+  {
+    const mdcore::SparseMatrix A = deformer.positionMatrix();
+    t = Clock::now();
+    Eigen::SimplicialLDLT<mdcore::SparseMatrix, Eigen::Lower> ldlt(A);
+    eigenFactorMs = ms_since(t);
+    if (ldlt.info() == Eigen::Success)
+    {
+      const Eigen::MatrixX3d b = rhs;
+      Eigen::MatrixX3d y(n, 3);
+      std::vector<double> ms;
+      for (int i = 0; i <= updates; ++i)
+      {
+        t = Clock::now();
+        y = ldlt.solve(b);
+        const double dt = ms_since(t);
+        if (i > 0)
+        {
+          ms.push_back(dt);
+        }
+      }
+      eigenMs = median(ms);
+      relDiff = (y - Eigen::MatrixX3d(x)).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff();
+    }
+  }
+
+  const mdcore::DeformerStatistics& stats = deformer.statistics();
+  int anchorFaces = 0;
+  for (int f = 0; f < m; ++f)
+  {
+    anchorFaces += deformer.problem().anchorOfFace[f] >= 0 ? 1 : 0;
+  }
+  std::cout << "faces=" << m << "\n"
+            << "anchors=2x" << anchorFaces / 2 << "\n"
+            << "unknowns=" << n << "\n"
+            << "dual_ms=" << dualMs << "\n"
+            << "prepare_ms=" << prepareMs << "\n"
+            << "reprepare_ms=" << median(reprepareMs) << "\n"
+            << "update_ms=" << median(updateMs) << "\n"
+            << "bare_ms=" << median(bareMs) << "\n"
+            << "eigen_ms=" << eigenMs << "\n"
+            << "eigen_factor_ms=" << eigenFactorMs << "\n"
+            << "rel_diff=" << relDiff << "\n"
+            << "factor_nnz=" << stats.factorNonZeros << "\n"
+            << "peak_mb=" << peak << "\n"
+            << "backend=" << backend_name(solver.backend()) << "\n";
+  return 0;
+}
+
+/// Runs one case in a fresh process (fork + exec of this executable) and parses its output.
+Row run_child(const char* self, const std::string& spec, const std::string& backend, int updates)
+{
+  Row row;
+  int fd[2];
+  if (pipe(fd) != 0)
+  {
+    row.kv["error"] = "pipe failed";
+    return row;
+  }
+  const std::string updatesArg = std::to_string(updates);
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    dup2(fd[1], STDOUT_FILENO);
+    close(fd[0]);
+    close(fd[1]);
+    execl(self, self, "--child", spec.c_str(), backend.c_str(), updatesArg.c_str(), static_cast<char*>(nullptr));
+    std::perror("exec");
+    _exit(127);
+  }
+  close(fd[1]);
+  std::string text;
+  char buffer[4096];
+  ssize_t got;
+  while ((got = read(fd[0], buffer, sizeof buffer)) > 0)
+  {
+    text.append(buffer, static_cast<size_t>(got));
+  }
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line))
+  {
+    const size_t eq = line.find('=');
+    if (eq != std::string::npos)
+    {
+      row.kv[line.substr(0, eq)] = line.substr(eq + 1);
+    }
+  }
+  if (WIFSIGNALED(status))
+  {
+    row.kv["error"] = "killed by signal " + std::to_string(WTERMSIG(status));
+  }
+  else if (WEXITSTATUS(status) != 0 && !row.kv.count("error"))
+  {
+    row.kv["error"] = "exit status " + std::to_string(WEXITSTATUS(status));
+  }
+  return row;
+}
+
+std::string fixed(const std::string& value, int digits)
+{
+  if (value == "-" || value == "nan")
+  {
+    return value;
+  }
+  char s[64];
+  std::snprintf(s, sizeof s, "%.*f", digits, std::atof(value.c_str()));
+  return s;
+}
+
+std::string load()
+{
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+int usage(const char* self)
+{
+  std::cerr << "usage: " << self
+            << " [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]\n";
+  return 2;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  if (argc == 5 && std::strcmp(argv[1], "--child") == 0)
+  {
+    return run_case(argv[2], argv[3], std::max(1, std::atoi(argv[4])));
+  }
+  using mdcore::SparseSPDSolver;
+  long long maxFaces = -1;
+  int updates = 20;
+  const bool haveCholmod = SparseSPDSolver::available(SparseSPDSolver::Backend::Cholmod);
+  std::string backend = haveCholmod ? "both" : "builtin";
+  std::string catPath = "/work/shared/data/sumner/cat-poses/cat-reference.obj";
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (i + 1 >= argc)
+    {
+      return usage(argv[0]);
+    }
+    if (arg == "--max-faces")
+    {
+      maxFaces = std::atoll(argv[++i]);
+    }
+    else if (arg == "--backend")
+    {
+      backend = argv[++i];
+      backend = backend == "ldlt" ? "builtin" : backend; // the built-in backend's former name
+      if (backend != "builtin" && backend != "cholmod" && backend != "both")
+      {
+        return usage(argv[0]);
+      }
+    }
+    else if (arg == "--updates")
+    {
+      updates = std::max(1, std::atoi(argv[++i]));
+    }
+    else if (arg == "--cat")
+    {
+      catPath = argv[++i];
+    }
+    else
+    {
+      return usage(argv[0]);
+    }
+  }
+  std::vector<std::string> backends;
+  if (backend == "both")
+  {
+    backends = haveCholmod ? std::vector<std::string>{ "builtin", "cholmod" } : std::vector<std::string>{ "builtin" };
+    if (!haveCholmod)
+    {
+      std::cout << "note: this build has no CHOLMOD backend; --backend both runs ldlt only\n";
+    }
+  }
+  else
+  {
+    backends = { backend };
+  }
+
+  struct Case
+  {
+    std::string name, spec;
+    long long faces; // known in advance, for --max-faces
+  };
+  std::vector<Case> cases;
+  for (int nv : { 18, 50, 100, 196, 408 })
+  {
+    const long long faces = 6LL * nv * nv;
+    std::ostringstream name;
+    name << "torus " << nv * 3 << "x" << nv;
+    cases.push_back({ name.str(), "torus:" + std::to_string(nv), faces });
+  }
+  cases.insert(cases.begin() + 2, Case{ "cat-reference", "obj:" + catPath, 14410 });
+
+  std::cout << "MaterialDeform core benchmark (median of " << updates << " updates; each row a fresh process)\n"
+            << "load average at start: " << load() << "\n"
+            << "prep = prepare(): blend weights + both factorizations, the first (cold) call in a fresh process;"
+               " re-prep = median of two more calls in the same process\n"
+            << "update = deform() with a changed angle; bare = fused solve3 on the same factor; eigen = Eigen "
+               "SimplicialLDLT::solve (3 columns) of the same matrix\n"
+            << "peak = VmHWM after prepare + updates (mesh, problem and deformer), before the Eigen comparison\n\n";
+  char header[512];
+  std::snprintf(header,
+    sizeof header,
+    "%-16s %-8s %8s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8s",
+    "mesh",
+    "backend",
+    "faces",
+    "anchors",
+    "prep ms",
+    "re-prep",
+    "update ms",
+    "bare ms",
+    "eigen ms",
+    "upd/bare",
+    "peak MB",
+    "L nnz",
+    "rel.diff");
+  std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
+  int failures = 0;
+  for (const Case& c : cases)
+  {
+    if (maxFaces >= 0 && c.faces > maxFaces)
+    {
+      std::cout << c.name << ": skipped (--max-faces " << maxFaces << ")\n";
+      continue;
+    }
+    if (c.spec.rfind("obj:", 0) == 0 && !std::ifstream(c.spec.substr(4)))
+    {
+      std::cout << c.name << ": SKIPPED (data absent: " << c.spec.substr(4) << ")\n";
+      continue;
+    }
+    for (const std::string& b : backends)
+    {
+      const Row r = run_child(argv[0], c.spec, b, updates);
+      if (r.kv.count("error"))
+      {
+        std::cout << c.name << " [" << b << "]: FAILED (" << r.get("error") << ")\n";
+        ++failures;
+        continue;
+      }
+      const double update = std::atof(r.get("update_ms").c_str()), bare = std::atof(r.get("bare_ms").c_str());
+      char ratio[32], line[512];
+      std::snprintf(ratio, sizeof ratio, "%.2f", update / bare);
+      std::snprintf(line,
+        sizeof line,
+        "%-16s %-8s %8s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8.1e",
+        c.name.c_str(),
+        b.c_str(),
+        r.get("faces").c_str(),
+        r.get("anchors").c_str(),
+        fixed(r.get("prepare_ms"), 1).c_str(),
+        fixed(r.get("reprepare_ms"), 1).c_str(),
+        fixed(r.get("update_ms"), 3).c_str(),
+        fixed(r.get("bare_ms"), 3).c_str(),
+        fixed(r.get("eigen_ms"), 3).c_str(),
+        ratio,
+        fixed(r.get("peak_mb"), 0).c_str(),
+        r.get("factor_nnz").c_str(),
+        std::atof(r.get("rel_diff").c_str()));
+      std::cout << line << std::endl;
+    }
+  }
+  std::cout << "\nload average at end: " << load() << "\n";
+  return failures == 0 ? 0 : 1;
+}
