@@ -1,4 +1,5 @@
 set(classes
+  vtkAnisotropicDeform
   vtkLearnStiffness
   vtkMaterialDeform)
 vtk_module_add_module(MaterialDeform::Filters

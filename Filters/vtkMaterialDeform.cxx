@@ -185,22 +185,16 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   key.selection = selection;
   key.selectionTime = selection ? selection->GetMTime() : 0;
   key.anchorArray = (!selection && this->AnchorIdArray) ? this->AnchorIdArray : "";
-  for (int index : { ShearArrayIndex, BendingArrayIndex })
+  for (int index = 0; index < this->GetNumberOfStiffnessArrays(); ++index)
   {
     vtkInformation* info = this->GetInputArrayInformation(index);
     const char* name = info->Get(vtkDataObject::FIELD_NAME());
     const int association =
       info->Has(vtkDataObject::FIELD_ASSOCIATION()) ? info->Get(vtkDataObject::FIELD_ASSOCIATION()) : -1;
-    (index == ShearArrayIndex ? key.shearName : key.bendingName) = name ? name : "";
-    (index == ShearArrayIndex ? key.shearAssociation : key.bendingAssociation) = association;
-  }
-  for (int index : { ShearArrayIndex, BendingArrayIndex })
-  {
-    const std::string& name = index == ShearArrayIndex ? key.shearName : key.bendingName;
-    const int association = index == ShearArrayIndex ? key.shearAssociation : key.bendingAssociation;
+    key.arrayChoices.emplace_back(name ? name : "", association);
     addArray(association == vtkDataObject::FIELD_ASSOCIATION_POINTS
-               ? input->GetPointData()->GetAbstractArray(name.c_str())
-               : input->GetCellData()->GetAbstractArray(name.c_str()));
+               ? input->GetPointData()->GetAbstractArray(name ? name : "")
+               : input->GetCellData()->GetAbstractArray(name ? name : ""));
   }
   addArray(key.anchorArray.empty() ? nullptr : input->GetCellData()->GetAbstractArray(key.anchorArray.c_str()));
   key.pinned = this->Pinned;
@@ -515,7 +509,13 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
     }
   }
   mdcore::Points deformed;
-  mdcore::Report report = I.deformer.deform(transforms, deformed);
+  double axes[9];
+  if (!this->ComputeAxes(input, axes))
+  {
+    return false;
+  }
+  mdcore::Report report =
+    I.deformer.deform(transforms, deformed, Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(axes));
   if (!report.ok)
   {
     vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
@@ -589,6 +589,13 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
 
 bool vtkMaterialDeform::CompleteProblem(vtkPolyData*, void*)
 {
+  return true;
+}
+
+bool vtkMaterialDeform::ComputeAxes(vtkPolyData*, double axes[9])
+{
+  std::fill(axes, axes + 9, 0.0);
+  axes[0] = axes[4] = axes[8] = 1.0;
   return true;
 }
 

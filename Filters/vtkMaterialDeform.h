@@ -149,6 +149,18 @@ protected:
   virtual bool CompleteProblem(vtkPolyData* input, void* problem);
 
   /**
+   * How many input arrays (SetInputArrayToProcess indices 0..n-1) the factorizations read:
+   * 2 here (shear, bending). Their choices and contents are part of the cache key.
+   */
+  virtual int GetNumberOfStiffnessArrays() const { return 2; }
+
+  /**
+   * The frame (rows = axes) rotations are decomposed in for anisotropic bending; identity
+   * here. Returns false after a vtkErrorMacro.
+   */
+  virtual bool ComputeAxes(vtkPolyData* input, double axes[9]);
+
+  /**
    * Cache hit or miss: blend the anchors' transforms and back-substitute into output.
    */
   virtual bool Deform(vtkPolyData* input, vtkPolyData* output);

@@ -100,8 +100,8 @@ struct vtkMaterialDeform::Internals
     std::vector<std::pair<const void*, vtkMTimeType>> arrays;
     vtkSelection* selection = nullptr;
     vtkMTimeType selectionTime = 0;
-    std::string anchorArray, shearName, bendingName;
-    int shearAssociation = -1, bendingAssociation = -1;
+    std::string anchorArray;
+    std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
     std::vector<int> pinned;
 
     auto tie() const
@@ -110,10 +110,7 @@ struct vtkMaterialDeform::Internals
         selection,
         selectionTime,
         anchorArray,
-        shearName,
-        bendingName,
-        shearAssociation,
-        bendingAssociation,
+        arrayChoices,
         pinned);
     }
     bool operator==(const Key& o) const { return this->tie() == o.tie(); }

@@ -4,6 +4,7 @@ add_library(MaterialDeformCore STATIC
   DualGraph.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
+  PrincipalAxes.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx

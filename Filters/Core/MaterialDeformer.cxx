@@ -195,6 +195,34 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     return report.fail(
       cat("shear stiffness ", P.shear[bad], " of cell ", label(static_cast<int>(bad)), " is not a finite number > 0"));
   }
+  if (!P.axisBending.empty() && P.axisBending.size() != 3)
+  {
+    return report.fail("internal error: anisotropic bending needs three fields");
+  }
+  for (size_t c = 0; c < P.axisBending.size(); ++c)
+  {
+    if (P.axisBending[c].size() != static_cast<Eigen::Index>(P.duals.size()))
+    {
+      return report.fail("internal error: an anisotropic bending field has the wrong size");
+    }
+    if (Eigen::Index bad = first_invalid_stiffness(P.axisBending[c].array()); bad >= 0)
+    {
+      const DualEdge& e = P.duals[bad];
+      return report.fail(cat("bending stiffness about axis ",
+        c + 1,
+        " (",
+        P.axisBending[c][bad],
+        ") across the edge (",
+        e.point[0],
+        ", ",
+        e.point[1],
+        ") of cells ",
+        label(e.face[0]),
+        " and ",
+        label(e.face[1]),
+        " is not a finite number > 0"));
+    }
+  }
   if (Eigen::Index bad = first_invalid_stiffness(P.bending.array()); bad >= 0)
   {
     const DualEdge& e = P.duals[bad];
@@ -261,19 +289,50 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]()
     {
-      return blend_weights(m,
-        P.duals,
-        P.bending,
-        P.anchorOfFace,
-        k,
-        P.region,
-        P.faceLabel,
-        this->W,
-        [&](double f)
+      this->AxisW.clear();
+      if (P.axisBending.empty())
+      {
+        return blend_weights(m,
+          P.duals,
+          P.bending,
+          P.anchorOfFace,
+          k,
+          P.region,
+          P.faceLabel,
+          this->W,
+          [&](double f)
+          {
+            weightsFraction = f;
+            return !abortRequested.load();
+          });
+      }
+      // Anisotropic: one weight solve per axis (same graph, other stiffness); the scales
+      // blend with the mean weights.
+      std::vector<Weights> axisW(3);
+      Report r;
+      for (int c = 0; c < 3; ++c)
+      {
+        r = blend_weights(m,
+          P.duals,
+          P.axisBending[c],
+          P.anchorOfFace,
+          k,
+          P.region,
+          P.faceLabel,
+          axisW[c],
+          [&](double f)
+          {
+            weightsFraction = (c + f) / 3.0;
+            return !abortRequested.load();
+          });
+        if (!r.ok)
         {
-          weightsFraction = f;
-          return !abortRequested.load();
-        });
+          return r;
+        }
+      }
+      this->W = (axisW[0] + axisW[1] + axisW[2]) / 3.0;
+      this->AxisW = std::move(axisW);
+      return r;
     });
   Report positions = this->prepare_positions(positionsStep);
   if (concurrent)
@@ -298,12 +357,27 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   }
   // The energy faces' weights, anchor by anchor (deform()'s blend runs over them in order).
   const size_t numEnergy = this->EnergyFace.size();
-  this->EnergyWeight.resize(static_cast<size_t>(k) * numEnergy);
-  for (int b = 0; b < k; ++b)
+  const auto planes = [&](const Weights& weights, std::vector<double>& out)
   {
-    for (size_t e = 0; e < numEnergy; ++e)
+    out.resize(static_cast<size_t>(k) * numEnergy);
+    for (int b = 0; b < k; ++b)
     {
-      this->EnergyWeight[b * numEnergy + e] = this->W(this->EnergyFace[e], b);
+      for (size_t e = 0; e < numEnergy; ++e)
+      {
+        out[b * numEnergy + e] = weights(this->EnergyFace[e], b);
+      }
+    }
+  };
+  planes(this->W, this->EnergyWeight);
+  for (size_t c = 0; c < 3; ++c)
+  {
+    if (this->AxisW.empty())
+    {
+      this->AxisEnergyWeight[c].clear();
+    }
+    else
+    {
+      planes(this->AxisW[c], this->AxisEnergyWeight[c]);
     }
   }
   if (!step(1.0))
@@ -653,7 +727,9 @@ SparseMatrix MaterialDeformer::positionMatrix() const
     this->Problem, this->EnergyFace, this->Unknown, static_cast<int>(this->FreePoint.size()), {}, nullptr, nullptr);
 }
 
-void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog, std::vector<LogTransform>& faceLog) const
+void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog,
+  std::vector<LogTransform>& faceLog,
+  const Eigen::Matrix3d& axes) const
 {
   const DeformProblem& P = this->Problem;
   const int m = static_cast<int>(P.faces.rows());
@@ -672,7 +748,17 @@ void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog, std::ve
     for (int b = 0; b < k; ++b)
     {
       l.logScale += w[b] * anchorLog[b].logScale;
-      l.rotationVector += w[b] * anchorLog[b].rotationVector;
+      if (this->AxisW.empty())
+      {
+        l.rotationVector += w[b] * anchorLog[b].rotationVector;
+        continue;
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        // Component of the anchor's rotation vector along axis c, blended with that axis' weights.
+        l.rotationVector +=
+          this->AxisW[c](f, b) * axes.row(c).dot(anchorLog[b].rotationVector) * axes.row(c).transpose();
+      }
     }
     faceLog[f] = l;
   }
@@ -784,7 +870,9 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   ++this->Stats.solves;
 }
 
-Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms, Points& out)
+Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
+  Points& out,
+  const Eigen::Matrix3d& axes)
 {
   Report report;
   if (!this->IsPrepared)
@@ -811,6 +899,7 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms, 
   // its anchor's transform.
   const int numEnergy = static_cast<int>(this->EnergyFace.size());
   const double* weights = this->EnergyWeight.data();
+  const bool anisotropic = !this->AxisW.empty();
   this->solve_positions_with(
     [&](const int* faces, int count, double* rx, double* ry, double* rz, double* logScale)
     {
@@ -823,6 +912,25 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms, 
       {
         const double* w = weights + b * static_cast<Eigen::Index>(numEnergy) + e0;
         const LogTransform& l = anchorLog[b];
+        if (anisotropic)
+        {
+          for (int i = 0; i < count; ++i)
+          {
+            logScale[i] += w[i] * l.logScale;
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            const double* wc = this->AxisEnergyWeight[c].data() + b * static_cast<Eigen::Index>(numEnergy) + e0;
+            const Eigen::Vector3d v = axes.row(c).dot(l.rotationVector) * axes.row(c).transpose();
+            for (int i = 0; i < count; ++i)
+            {
+              rx[i] += wc[i] * v[0];
+              ry[i] += wc[i] * v[1];
+              rz[i] += wc[i] * v[2];
+            }
+          }
+          continue;
+        }
         for (int i = 0; i < count; ++i)
         {
           rx[i] += w[i] * l.rotationVector[0];

@@ -21,6 +21,9 @@ struct DeformProblem
   std::vector<char> pinned;         ///< k flags: the anchor's points are fixed
   std::vector<char> region;         ///< #F flags (region of interest), or empty for all faces
   std::vector<long long> faceLabel; ///< #F ids used in messages (VTK cell ids), or empty
+  /// Anisotropic bending (DESIGN.md section 6): empty, or three #duals fields phi^1..3 > 0
+  /// against rotation about the three axes of the frame given to deform().
+  std::vector<Eigen::VectorXd> axisBending;
 };
 
 /// Counters that make cache behaviour observable.
@@ -44,8 +47,11 @@ public:
   Report prepare(DeformProblem problem, const ProgressFunction& progress = {});
 
   /// transforms: k anchor transforms (validated). out: #V by 3 deformed positions.
-  /// Reuses the factorizations; fails only on invalid transforms.
-  Report deform(const std::vector<AnchorTransform>& transforms, Points& out);
+  /// axes: rows are the orthonormal axes the rotations are decomposed in; used only with
+  /// anisotropic bending. Reuses the factorizations; fails only on invalid transforms.
+  Report deform(const std::vector<AnchorTransform>& transforms,
+    Points& out,
+    const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
 
   /// Like deform, from already blended per-face transforms (#F log transforms) and explicit
   /// targets for the pinned anchors' transforms; the core of deform() and of drag solves.
@@ -53,12 +59,19 @@ public:
     const std::vector<AnchorTransform>& transforms,
     Points& out);
 
-  /// Per-face log transforms blended from the anchors' (DESIGN.md section 3).
-  void blend(const std::vector<LogTransform>& anchorLog, std::vector<LogTransform>& faceLog) const;
+  /// Per-face log transforms blended from the anchors' (DESIGN.md section 3; section 6 with
+  /// anisotropic bending, the rotations decomposed along the rows of axes).
+  void blend(const std::vector<LogTransform>& anchorLog,
+    std::vector<LogTransform>& faceLog,
+    const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity()) const;
 
   bool prepared() const { return this->IsPrepared; }
   const DeformProblem& problem() const { return this->Problem; }
+  /// #F by k weights; with anisotropic bending the mean of the three axes' weights.
   const Weights& weights() const { return this->W; }
+  bool anisotropic() const { return !this->AxisW.empty(); }
+  /// #F by k weights of axis c (anisotropic bending only).
+  const Weights& axisWeights(int c) const { return this->AxisW[c]; }
   const DeformerStatistics& statistics() const { return this->Stats; }
   /// Rest centroid c_a of each anchor (mean of its distinct points).
   const std::vector<Eigen::Vector3d>& anchorCentroids() const { return this->AnchorCentroid; }
@@ -84,16 +97,18 @@ private:
   bool IsPrepared = false;
   DeformerStatistics Stats;
   Weights W;
+  std::vector<Weights> AxisW; ///< anisotropic bending: the three axes' weights
   std::vector<Eigen::Vector3d> AnchorCentroid;
   std::vector<char> Degenerate;
 
   // Step 2: per energy face, its points and psi-scaled hat gradients g1, g2 (rows of E+).
   std::vector<int> EnergyFace;
-  std::vector<double> Gradient;     ///< planes g1x, g1y, g1z, g2x, g2y, g2z of #energy faces
-  std::vector<double> EnergyWeight; ///< planes (one per anchor) of the energy faces' weights
-  std::vector<int> EnergyUnknown;   ///< per energy face, Unknown of its three points
-  std::vector<int> Unknown;         ///< #V: index among free points, or -1
-  std::vector<int> FreePoint;       ///< free point ids in unknown order
+  std::vector<double> Gradient;            ///< planes g1x, g1y, g1z, g2x, g2y, g2z of #energy faces
+  std::vector<double> EnergyWeight;        ///< planes (one per anchor) of the energy faces' weights
+  std::vector<double> AxisEnergyWeight[3]; ///< the same per axis (anisotropic bending)
+  std::vector<int> EnergyUnknown;          ///< per energy face, Unknown of its three points
+  std::vector<int> Unknown;                ///< #V: index among free points, or -1
+  std::vector<int> FreePoint;              ///< free point ids in unknown order
   enum class Fix : char
   {
     Unused, ///< in no active face: keeps its rest position

@@ -5,6 +5,7 @@ set(python_tests
   TestMaterialDeformCache
   TestMaterialDeformErrors
   TestMaterialDeformProgress
+  TestAnisotropicDeform
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
