@@ -296,7 +296,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
       {
         if (selected[e.face[0]] && selected[e.face[1]])
         {
-          parent[FindRoot(parent, e.face[0])] = FindRoot(parent, e.face[1]);
+          parent[mdcore::find_root(parent, e.face[0])] = mdcore::find_root(parent, e.face[1]);
         }
       }
       std::vector<int> anchorOfRoot(m, -1);
@@ -307,7 +307,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
         {
           continue;
         }
-        const int r = FindRoot(parent, f);
+        const int r = mdcore::find_root(parent, f);
         if (anchorOfRoot[r] < 0)
         {
           anchorOfRoot[r] = k++;

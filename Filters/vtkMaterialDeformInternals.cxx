@@ -195,16 +195,6 @@ bool IsIntegerType(int type)
   }
 }
 
-int FindRoot(std::vector<int>& parent, int x)
-{
-  while (parent[x] != x)
-  {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
 std::string AssociationName(int association)
 {
   return association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? "point data" : "cell data";

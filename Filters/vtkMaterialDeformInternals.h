@@ -6,6 +6,7 @@
 #include "vtkMaterialDeform.h"
 
 #include "MaterialDeformer.h"
+#include "UnionFind.h"
 
 #include <sstream>
 #include <string>
@@ -55,7 +56,6 @@ bool SelectedTriangles(vtkPolyData* input,
   std::string& error);
 
 bool IsIntegerType(int vtkType);
-int FindRoot(std::vector<int>& parent, int x);
 std::string AssociationName(int association);
 
 /// What a stiffness array may hold: a scalar, bending (scalar or 3-component cell "per face
@@ -104,15 +104,7 @@ struct vtkMaterialDeform::Internals
     std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
     std::vector<int> pinned;
 
-    auto tie() const
-    {
-      return std::tie(arrays,
-        selection,
-        selectionTime,
-        anchorArray,
-        arrayChoices,
-        pinned);
-    }
+    auto tie() const { return std::tie(arrays, selection, selectionTime, anchorArray, arrayChoices, pinned); }
     bool operator==(const Key& o) const { return this->tie() == o.tie(); }
   };
   Key key;

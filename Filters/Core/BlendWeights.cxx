@@ -1,4 +1,5 @@
 #include "BlendWeights.h"
+#include "UnionFind.h"
 
 #include "SparseAssembly.h"
 
@@ -9,15 +10,6 @@ namespace mdcore
 {
 namespace
 {
-int find_root(std::vector<int>& parent, int x)
-{
-  while (parent[x] != x)
-  {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
 } // namespace
 
 Report blend_weights(int numFaces,

@@ -1,4 +1,5 @@
 #include "MaterialDeformer.h"
+#include "UnionFind.h"
 
 #include "SparseAssembly.h"
 #include "Stiffness.h"
@@ -19,16 +20,6 @@ namespace mdcore
 {
 namespace
 {
-int find_root(std::vector<int>& parent, int x)
-{
-  while (parent[x] != x)
-  {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
 template<typename... Parts>
 std::string cat(const Parts&... parts)
 {
