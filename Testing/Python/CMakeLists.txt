@@ -32,3 +32,13 @@ add_test(NAME MaterialDeform.Python.PluginPath
           "${CMAKE_CURRENT_SOURCE_DIR}/TestMaterialDeformPython.py")
 set_tests_properties(MaterialDeform.Python.PluginPath PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback"
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:MaterialDeformation>")
+
+# The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb).
+find_program(PARAVIEW_EXECUTABLE paraview)
+if (PARAVIEW_EXECUTABLE)
+  add_test(NAME MaterialDeform.GUI.LoadPlugin
+    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+            --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUILoadPlugin.py" --exit)
+  set_tests_properties(MaterialDeform.GUI.LoadPlugin PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "GUI-PLUGIN-OK" FAIL_REGULAR_EXPRESSION "GUI-PLUGIN-FAILED;Aborting;Traceback")
+endif ()
