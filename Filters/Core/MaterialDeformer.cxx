@@ -190,35 +190,18 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   {
     return report.fail("internal error: anisotropic bending needs three fields");
   }
-  for (size_t c = 0; c < P.axisBending.size(); ++c)
+  // The isotropic message ("bending stiffness 0 across the edge ...") names the value first;
+  // an axis field's says which axis.
+  const auto invalidBending = [&](const Eigen::VectorXd& phi, const std::string& what) -> std::string
   {
-    if (P.axisBending[c].size() != static_cast<Eigen::Index>(P.duals.size()))
+    const Eigen::Index bad = first_invalid_stiffness(phi.array());
+    if (bad < 0)
     {
-      return report.fail("internal error: an anisotropic bending field has the wrong size");
+      return {};
     }
-    if (Eigen::Index bad = first_invalid_stiffness(P.axisBending[c].array()); bad >= 0)
-    {
-      const DualEdge& e = P.duals[bad];
-      return report.fail(cat("bending stiffness about axis ",
-        c + 1,
-        " (",
-        P.axisBending[c][bad],
-        ") across the edge (",
-        e.point[0],
-        ", ",
-        e.point[1],
-        ") of cells ",
-        label(e.face[0]),
-        " and ",
-        label(e.face[1]),
-        " is not a finite number > 0"));
-    }
-  }
-  if (Eigen::Index bad = first_invalid_stiffness(P.bending.array()); bad >= 0)
-  {
     const DualEdge& e = P.duals[bad];
-    return report.fail(cat("bending stiffness ",
-      P.bending[bad],
+    return cat(what,
+      phi[bad],
       " across the edge (",
       e.point[0],
       ", ",
@@ -227,7 +210,23 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
       label(e.face[0]),
       " and ",
       label(e.face[1]),
-      " is not a finite number > 0"));
+      " is not a finite number > 0");
+  };
+  for (size_t c = 0; c < P.axisBending.size(); ++c)
+  {
+    if (P.axisBending[c].size() != static_cast<Eigen::Index>(P.duals.size()))
+    {
+      return report.fail("internal error: an anisotropic bending field has the wrong size");
+    }
+    if (std::string why = invalidBending(P.axisBending[c], cat("bending stiffness about axis ", c + 1, ": "));
+        !why.empty())
+    {
+      return report.fail(why);
+    }
+  }
+  if (std::string why = invalidBending(P.bending, "bending stiffness "); !why.empty())
+  {
+    return report.fail(why);
   }
   std::vector<int> anchorFaces(k, 0), anchorActiveFaces(k, 0);
   for (int f = 0; f < m; ++f)
