@@ -405,35 +405,17 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     vtkErrorMacro(<< error);
     return false;
   }
-  const auto pointValues = [&](vtkDataArray* a)
-  {
-    Eigen::VectorXd v(n);
-    for (vtkIdType p = 0; p < n; ++p)
-    {
-      v[p] = a->GetComponent(p, 0);
-    }
-    return v;
-  };
-  const auto faceValues = [&](vtkDataArray* a)
-  {
-    Eigen::VectorXd v(m);
-    for (int f = 0; f < m; ++f)
-    {
-      v[f] = a->GetComponent(T.cellOfTriangle[f], 0);
-    }
-    return v;
-  };
   if (!shearArray)
   {
     problem.shear = Eigen::VectorXd::Ones(m);
   }
   else if (shearAssociation == vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
-    problem.shear = mdcore::shear_from_points(problem.faces, pointValues(shearArray));
+    problem.shear = mdcore::shear_from_points(problem.faces, PointValues(shearArray, n, 0));
   }
   else
   {
-    problem.shear = faceValues(shearArray);
+    problem.shear = FaceValues(shearArray, T, 0);
   }
   if (!bendingArray)
   {

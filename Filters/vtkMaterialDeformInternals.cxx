@@ -274,6 +274,26 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   }
   return true;
 }
+Eigen::VectorXd PointValues(vtkDataArray* array, Eigen::Index numPoints, int component)
+{
+  Eigen::VectorXd values(numPoints);
+  for (Eigen::Index p = 0; p < numPoints; ++p)
+  {
+    values[p] = array->GetComponent(p, component);
+  }
+  return values;
+}
+
+Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component)
+{
+  Eigen::VectorXd values(static_cast<Eigen::Index>(tris.cellOfTriangle.size()));
+  for (Eigen::Index f = 0; f < values.size(); ++f)
+  {
+    values[f] = array->GetComponent(tris.cellOfTriangle[f], component);
+  }
+  return values;
+}
+
 bool BendingFromArray(vtkDataArray* array,
   int association,
   int component,
@@ -286,12 +306,7 @@ bool BendingFromArray(vtkDataArray* array,
   const int c0 = component < 0 ? 0 : component;
   if (association == vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
-    Eigen::VectorXd values(problem.rest.rows());
-    for (Eigen::Index p = 0; p < values.size(); ++p)
-    {
-      values[p] = array->GetComponent(p, c0);
-    }
-    bending = mdcore::bending_from_points(problem.duals, values);
+    bending = mdcore::bending_from_points(problem.duals, PointValues(array, problem.rest.rows(), c0));
     return true;
   }
   if (array->GetNumberOfComponents() == 3 && component < 0)
@@ -316,12 +331,7 @@ bool BendingFromArray(vtkDataArray* array,
     bending = mdcore::bending_from_face_edges(problem.duals, perEdge);
     return true;
   }
-  Eigen::VectorXd values(m);
-  for (int f = 0; f < m; ++f)
-  {
-    values[f] = array->GetComponent(tris.cellOfTriangle[f], c0);
-  }
-  bending = mdcore::bending_from_faces(problem.duals, values);
+  bending = mdcore::bending_from_faces(problem.duals, FaceValues(array, tris, c0));
   return true;
 }
 } // namespace vtkMaterialDeformDetail

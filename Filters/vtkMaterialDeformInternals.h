@@ -78,6 +78,11 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   int& association,
   std::string& error);
 
+/// Component `component` of a point array (#V values) or of a cell array per triangle
+/// (#F values, through the triangle's input cell).
+Eigen::VectorXd PointValues(vtkDataArray* array, Eigen::Index numPoints, int component);
+Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component);
+
 /// Bending per dual edge (DESIGN.md section 2) from a validated array: point data -> rule 2,
 /// 3-component cell data with component < 0 -> rule 1 (per face edge), cell data -> rule 3.
 /// component >= 0 reads that component of a 3-component array as a scalar field.
