@@ -411,18 +411,17 @@ Report StiffnessLearner::finish(LearnedStiffness& out) const
   r.rawShear = this->RawShear;
   r.rawBending = this->RawBending;
   r.shear = stiffness_from_raw(this->RawShear, p, eps);
-  const double isotropicTop = clamped_max(this->RawBending, p);
-  r.bending = scale_stiffness(this->RawBending, isotropicTop, eps);
+  r.bending = stiffness_from_raw(this->RawBending, p, eps);
   r.bendingFaceEdges = face_edges_from_bending(r.duals, r.bending, m);
   r.pointBending = point_bending(r.duals, r.bending, this->NumPoints);
   if (this->Options.anisotropic)
   {
     for (int axis = 0; axis < 3; ++axis)
     {
-      // On the isotropic field's scale: raw^a <= raw at every edge, so the axes stay in [eps, 1],
-      // and an axis that only sees tiny rotations stays close to 1.
+      // The isotropic rule per axis (its own clamp and max): a uniform factor on one axis' field
+      // would not change that axis' weights anyway; what the rule fixes is the pattern.
       r.rawBendingAxis[axis] = this->RawAxis[axis];
-      r.bendingAxis[axis] = scale_stiffness(this->RawAxis[axis], isotropicTop, eps);
+      r.bendingAxis[axis] = stiffness_from_raw(this->RawAxis[axis], p, eps);
       r.bendingAxisFaceEdges[axis] = face_edges_from_bending(r.duals, r.bendingAxis[axis], m);
     }
   }

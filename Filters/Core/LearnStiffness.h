@@ -86,8 +86,8 @@ struct LearnedStiffness
   Eigen::VectorXd pointBending;      ///< #V, point_bending(duals, bending)
   /// Anisotropic only (else empty): per axis a = X, Y, Z, raw
   /// max_s ||Q_si − Q_sj||²_F (r_a / |r|)² with r the rotation vector of Q_si Q_sjᵀ (so the three
-  /// parts of one pose sum to its isotropic value), its stiffness scaled like the isotropic field
-  /// (scale_stiffness with the isotropic field's clamped_max), and its per-face-edge layout.
+  /// parts of one pose sum to its isotropic value), its stiffness by the isotropic rule applied to
+  /// that axis alone (stiffness_from_raw: its own clamp and max), and its per-face-edge layout.
   std::array<Eigen::VectorXd, 3> rawBendingAxis;
   std::array<Eigen::VectorXd, 3> bendingAxis;
   std::array<Eigen::MatrixX3d, 3> bendingAxisFaceEdges;

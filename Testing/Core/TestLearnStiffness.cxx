@@ -132,8 +132,14 @@ std::vector<char> band_faces(const Finger& f)
 
 /// Random poses: per joint an angle with |angle| in [0.2, 1] rad (11 to 57 degrees; the zone
 /// would fold over beyond ~70) about a random axis (or z), then a random rigid motion.
-std::vector<Points> finger_poses(const Finger& f, int count, unsigned seed, bool aboutZOnly)
+/// jointAxes: empty for a random axis per joint and pose plus a random rigid motion; else joint
+/// k always turns about jointAxes[k] and there is no rigid motion.
+std::vector<Points> finger_poses(const Finger& f,
+  int count,
+  unsigned seed,
+  const std::vector<Eigen::Vector3d>& jointAxes = {})
 {
+  const bool fixedAxes = !jointAxes.empty();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> angle(-0.8, 0.8);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -146,11 +152,11 @@ std::vector<Points> finger_poses(const Finger& f, int count, unsigned seed, bool
       double a = angle(rng);
       a += a >= 0 ? 0.2 : -0.2;
       const Eigen::Vector3d axis =
-        aboutZOnly ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(0.3 * u(rng), u(rng), u(rng)).normalized();
+        fixedAxes ? jointAxes[k] : Eigen::Vector3d(0.3 * u(rng), u(rng), u(rng)).normalized();
       R.emplace_back(a, axis);
     }
-    const Eigen::Matrix3d global = aboutZOnly ? Eigen::Matrix3d::Identity() : random_rotation(rng);
-    const Eigen::Vector3d shift = aboutZOnly ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Matrix3d global = fixedAxes ? Eigen::Matrix3d::Identity() : random_rotation(rng);
+    const Eigen::Vector3d shift = fixedAxes ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
     poses.push_back(articulate(f, R, global, shift));
   }
   return poses;
@@ -316,7 +322,7 @@ TEST(LearnStiffness, PointBendingIsMeanOfIncidentEdges)
 TEST(LearnStiffness, FingerJointsLearnLowBendingSegmentsStayRigid)
 {
   const Finger f = make_finger();
-  const std::vector<Points> poses = finger_poses(f, 6, 2024, false);
+  const std::vector<Points> poses = finger_poses(f, 6, 2024);
   LearnedStiffness L;
   const Report r = learn_stiffness(f.mesh.V, f.mesh.F, poses, {}, L);
   ASSERT_TRUE(r.ok) << r.error;
@@ -446,28 +452,73 @@ TEST(LearnStiffness, RigidAndUniformlyScaledPosesLearnNoBending)
 
 TEST(LearnStiffness, AnisotropicSplitsTheRotationAxis)
 {
-  // Joints bent about z only: the z field is (almost) the isotropic one; x and y see only the
-  // small tilt of the stretched faces' polar rotations (Sumner's fourth vertex follows the
-  // normal, not the ambient deformation), so they stay close to 1.
+  // Joint 0 bends about z only, joint 1 about y only: each axis field learns its own joint and
+  // stays stiff at the other, where it sees only the small tilt of the stretched faces' polar
+  // rotations (Sumner's fourth vertex follows the normal, not the ambient deformation).
   const Finger f = make_finger();
-  const std::vector<Points> poses = finger_poses(f, 5, 77, true);
+  const std::vector<Points> poses = finger_poses(f, 5, 77, { Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY() });
   LearnedStiffness L;
   const Report r = learn_stiffness(f.mesh.V, f.mesh.F, poses, { 1.0, 0.01, true }, L);
   ASSERT_TRUE(r.ok) << r.error;
-  const double dz = (L.bendingAxis[2] - L.bending).lpNorm<Eigen::Infinity>();
-  std::printf("anisotropic (bends about z): |phi_z - phi| %.2e, min phi_x %.4f, min phi_y %.4f, min phi_z %.4f\n",
-    dz,
-    L.bendingAxis[0].minCoeff(),
-    L.bendingAxis[1].minCoeff(),
-    L.bendingAxis[2].minCoeff());
-  EXPECT_LT(dz, 0.15);
-  EXPECT_GT(L.bendingAxis[0].minCoeff(), 0.85);
-  EXPECT_GT(L.bendingAxis[1].minCoeff(), 0.85);
-  EXPECT_LT(L.bendingAxis[2].minCoeff(), 0.05);
+  // Per joint band: the min and max of each axis field over the edges touching it.
+  double lo[2][3], hi[2][3];
+  for (int k = 0; k < 2; ++k)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[k][a] = 2.0;
+      hi[k][a] = 0.0;
+    }
+  }
+  const auto jointOf = [&](int face)
+  {
+    for (int k = 0; k < 2; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        const double t = f.ramp(k, f.mesh.V(f.mesh.F(face, c), 0));
+        if (t > 0.0 && t < 1.0)
+        {
+          return k;
+        }
+      }
+    }
+    return -1;
+  };
+  for (size_t e = 0; e < L.duals.size(); ++e)
+  {
+    const int k = std::max(jointOf(L.duals[e].face[0]), jointOf(L.duals[e].face[1]));
+    if (k < 0)
+    {
+      continue;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      const double phi = L.bendingAxis[a][static_cast<Eigen::Index>(e)];
+      lo[k][a] = std::min(lo[k][a], phi);
+      hi[k][a] = std::max(hi[k][a], phi);
+    }
+  }
+  std::printf("anisotropic, joint 0 about z: phi_z in [%.4f, %.4f], phi_y >= %.4f; joint 1 about y: phi_y in "
+              "[%.4f, %.4f], phi_z >= %.4f\n",
+    lo[0][2],
+    hi[0][2],
+    lo[0][1],
+    lo[1][1],
+    hi[1][1],
+    lo[1][2]);
+  // Each axis' own rule: its max is exactly eps, at its own joint.
+  EXPECT_EQ(L.bendingAxis[2].minCoeff(), 0.01);
+  EXPECT_EQ(L.bendingAxis[1].minCoeff(), 0.01);
+  EXPECT_LT(lo[0][2], 0.05);
+  EXPECT_LT(lo[1][1], 0.05);
+  EXPECT_GT(lo[0][1], 0.8); // joint 0 stays stiff about y (measured 0.855)
+  EXPECT_GT(lo[1][2], 0.8); // joint 1 stays stiff about z (measured 0.930)
   for (int a = 0; a < 3; ++a)
   {
     EXPECT_GE(L.bendingAxis[a].minCoeff(), 0.01);
-    EXPECT_TRUE(((L.bendingAxis[a] - L.bending).array() >= 0.0).all()); // raw^a <= raw
+    EXPECT_LE(L.bendingAxis[a].maxCoeff(), 1.0);
+    EXPECT_EQ(L.bendingAxis[a], stiffness_from_raw(L.rawBendingAxis[a], 1.0, 0.01));
     EXPECT_EQ(bending_from_face_edges(L.duals, L.bendingAxisFaceEdges[a]), L.bendingAxis[a]);
   }
   // Rigid segments: exactly 1 on every axis.
@@ -476,8 +527,10 @@ TEST(LearnStiffness, AnisotropicSplitsTheRotationAxis)
   {
     if (!band[L.duals[e].face[0]] && !band[L.duals[e].face[1]])
     {
-      ASSERT_EQ(L.bendingAxis[2][static_cast<Eigen::Index>(e)], 1.0);
-      ASSERT_EQ(L.bendingAxis[0][static_cast<Eigen::Index>(e)], 1.0);
+      for (int a = 0; a < 3; ++a)
+      {
+        ASSERT_EQ(L.bendingAxis[a][static_cast<Eigen::Index>(e)], 1.0);
+      }
     }
   }
   // Off by default: no axis fields, same isotropic field.
@@ -490,7 +543,7 @@ TEST(LearnStiffness, AnisotropicSplitsTheRotationAxis)
 TEST(LearnStiffness, MixedAxesSumToIsotropicRaw)
 {
   const Finger f = make_finger();
-  const std::vector<Points> poses = finger_poses(f, 1, 3, false); // one pose: max over s is that pose
+  const std::vector<Points> poses = finger_poses(f, 1, 3); // one pose: max over s is that pose
   LearnedStiffness L;
   ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, { 1.0, 0.01, true }, L).ok);
   const Eigen::VectorXd sum = L.rawBendingAxis[0] + L.rawBendingAxis[1] + L.rawBendingAxis[2];
@@ -501,7 +554,7 @@ TEST(LearnStiffness, LearnedJointsConcentrateTheRotationWhenDeforming)
 {
   const Finger f = make_finger();
   LearnedStiffness L;
-  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, finger_poses(f, 6, 2024, false), {}, L).ok);
+  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, finger_poses(f, 6, 2024), {}, L).ok);
   // Base (x <= 0.3) pinned, tip (x >= 2.7) turned 90 degrees about z.
   const Eigen::VectorXi anchors = anchors_where(f.mesh,
     { [](const Eigen::RowVector3d& p) { return p[0] <= 0.3 + 1e-9; },
@@ -576,7 +629,7 @@ TEST(LearnStiffness, LearnedJointsConcentrateTheRotationWhenDeforming)
 TEST(LearnStiffness, OrderOfPosesAndThreadsDoNotMatter)
 {
   const Finger f = make_finger();
-  std::vector<Points> poses = finger_poses(f, 4, 99, false);
+  std::vector<Points> poses = finger_poses(f, 4, 99);
   LearnedStiffness a, b, c;
   LearnOptions one;
   one.threads = 1;

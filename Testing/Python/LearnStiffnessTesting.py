@@ -76,19 +76,19 @@ def articulate(V, joint_rotations, global_rotation=np.eye(3), shift=np.zeros(3))
     return out
 
 
-def finger_poses(V, count, seed, about_z_only=False):
-    """Random poses: per joint |angle| in [0.2, 1] rad about a random axis (or z), then a random
-    rigid motion (none when about_z_only)."""
+def finger_poses(V, count, seed, joint_axes=None):
+    """Random poses: per joint |angle| in [0.2, 1] rad about a random axis, then a random rigid
+    motion; with joint_axes, joint k always turns about joint_axes[k] and nothing else moves."""
     rng = np.random.default_rng(seed)
     poses = []
     for _ in range(count):
         joints = []
-        for _k in JOINTS:
+        for k in range(len(JOINTS)):
             a = rng.uniform(-0.8, 0.8)
             a += 0.2 if a >= 0 else -0.2
-            axis = np.array([0, 0, 1.0]) if about_z_only else rng.uniform(-1, 1, 3) * [0.3, 1, 1]
+            axis = np.asarray(joint_axes[k], dtype=float) if joint_axes else rng.uniform(-1, 1, 3) * [0.3, 1, 1]
             joints.append((axis / np.linalg.norm(axis), a))
-        if about_z_only:
+        if joint_axes:
             G, t = np.eye(3), np.zeros(3)
         else:
             g = rng.normal(size=3)

@@ -1,6 +1,11 @@
 """Runs inside the `paraview` GUI (--script): the plugin loaded at start-up with --plugins must
 define all its proxies (AnisotropicDeform inherits MaterialDeform's: a wrong XML order
-aborts the GUI), and MaterialDeform must apply and render."""
+aborts the GUI), MaterialDeform must apply and render, and a set of OBJ poses must open as one
+time series (the plugin's OBJSeriesReader, what the GUI's File > Open uses for a numbered
+group) that LearnStiffness learns from."""
+import os
+import tempfile
+
 import paraview.simple as s
 
 mesh = s.Sphere()
@@ -14,4 +19,22 @@ s.Render()
 n = d.GetDataInformation().GetNumberOfPoints()
 a.UpdatePipeline()
 ok = n == mesh.GetDataInformation().GetNumberOfPoints() and n > 0
+
+# Three poses of a square (two triangles), the middle point lifted: pose-01.obj ... pose-03.obj.
+work = tempfile.mkdtemp()
+files = []
+for k in range(1, 4):
+    files.append(os.path.join(work, "pose-%02d.obj" % k))
+    with open(files[-1], "w") as f:
+        f.write("v 0 0 0\nv 1 0 0\nv 1 1 %g\nv 0 1 0\nf 1 2 3\nf 1 3 4\n" % (0.3 * k))
+reference = s.OpenDataFile(os.path.join(work, "pose-01.obj"))
+series = s.OpenDataFile(files)
+steps = len(series.TimestepValues) if series.TimestepValues else 0
+learned = s.LearnStiffness(Input=reference, Poses=[series])
+learned.UpdatePipeline()
+info = learned.GetDataInformation().DataInformation
+has = learned.CellData.GetArray("BendingStiffness") is not None
+series_ok = series.GetXMLName() == "OBJSeriesReader" and steps == 3 and has and info.GetNumberOfCells() == 2
+print("OBJ series:", series.GetXMLName(), steps, "steps; learned BendingStiffness:", has)
+ok = ok and series_ok
 print("GUI-PLUGIN-" + ("OK" if ok else "FAILED"), n)

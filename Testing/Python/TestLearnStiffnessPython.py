@@ -209,17 +209,21 @@ inside = (cx > 1.0) & (cx < 2.0)
 print(f"strip shear: middle third max {Ss[inside].max():.4f}, elsewhere min {Ss[~inside].min()!r}")
 check(Ss[~inside].min() == 1.0 and Ss[inside].max() < 0.05, "stretched/sheared faces learn low shear, others 1")
 
-# ---- 6. anisotropic: joints bent about z only
-z_files = L.write_series(work, "zpose", L.finger_poses(V, 5, 77, about_z_only=True), F)
+# ---- 6. anisotropic: joint 0 bends about z only, joint 1 about y only
+z_files = L.write_series(work, "zpose", L.finger_poses(V, 5, 77, joint_axes=[(0, 0, 1), (0, 1, 0)]), F)
 learn_z = simple.LearnStiffness(Input=rest, Poses=[OpenDataFile(z_files)])
 learn_z.Anisotropic = 1
 Az = arrays(fetch(learn_z))
 check(all(Az[f"cell:BendingStiffness{a}"].shape == (len(F), 3) for a in "XYZ"), "BendingStiffnessX/Y/Z: 3 components")
-mins = {a: Az[f"cell:BendingStiffness{a}"].min() for a in "XYZ"}
-print(f"anisotropic, bends about z: min X {mins['X']:.4f}, Y {mins['Y']:.4f}, Z {mins['Z']:.4f}")
-check(mins["X"] > 0.85 and mins["Y"] > 0.85 and mins["Z"] < 0.05, "only the z field learns the joints")
-check(all(np.all(Az[f"cell:BendingStiffness{a}"] >= Az["cell:BendingStiffness"]) for a in "XYZ"),
-      "each axis field >= the isotropic field (its raw part <= the whole)")
+cx = V[F][:, :, 0]  # per face, its points' rest x
+in_joint = [((cx > j - L.HALF_WIDTH) & (cx < j + L.HALF_WIDTH)).any(axis=1) for j in L.JOINTS]
+lo = {(k, a): Az[f"cell:BendingStiffness{a}"][in_joint[k]].min() for k in range(2) for a in "YZ"}
+print("anisotropic: joint 0 (about z) min Z %.4f, min Y %.4f; joint 1 (about y) min Y %.4f, min Z %.4f"
+      % (lo[0, "Z"], lo[0, "Y"], lo[1, "Y"], lo[1, "Z"]))
+check(lo[0, "Z"] < 0.05 and lo[1, "Y"] < 0.05, "each axis field learns the joint that turns about it")
+check(lo[0, "Y"] > 0.8 and lo[1, "Z"] > 0.8, "... and stays stiff at the joint that does not")
+check(all(np.isclose(Az[f"cell:BendingStiffness{a}"].min(), 0.01) for a in "YZ"),
+      "each axis scaled by its own clamped max (min exactly epsilon)")
 edges_z = fetch(learn_z, 1)
 check(all(f"BendingStiffness{a}" in edges_z.CellData.keys() for a in "XYZ"), "edge lines carry X/Y/Z too")
 check("cell:BendingStiffnessX" not in A, "Anisotropic off: no axis fields")
