@@ -8,10 +8,6 @@
 
 namespace mdcore
 {
-namespace
-{
-} // namespace
-
 Report blend_weights(int numFaces,
   const std::vector<DualEdge>& duals,
   const Eigen::Ref<const Eigen::VectorXd>& bending,
@@ -20,13 +16,37 @@ Report blend_weights(int numFaces,
   const std::vector<char>& activeFace,
   const std::vector<long long>& faceLabel,
   Weights& W,
-  const ProgressFunction& progress)
+  const ProgressFunction& progress,
+  BlendSolveCounts* counts)
+{
+  std::vector<Weights> fieldW;
+  const Report report = blend_weights(
+    numFaces, duals, { bending }, anchorOfFace, numAnchors, activeFace, faceLabel, fieldW, progress, counts);
+  if (report.ok)
+  {
+    W = std::move(fieldW[0]);
+  }
+  return report;
+}
+
+Report blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  std::vector<Weights>& fieldW,
+  const ProgressFunction& progress,
+  BlendSolveCounts* counts)
 {
   Report report;
+  const int numFields = static_cast<int>(bendings.size());
+  const auto aborted = [&](double fraction) { return progress && !progress(fraction); };
   const auto active = [&](int f) { return activeFace.empty() || activeFace[f] != 0; };
   const auto label = [&](int f) { return faceLabel.empty() ? static_cast<long long>(f) : faceLabel[f]; };
 
-  W = Weights::Zero(numFaces, numAnchors);
+  Weights W = Weights::Zero(numFaces, numAnchors);
   std::vector<int> freeIndex(numFaces, -1);
   int numFree = 0;
   for (int f = 0; f < numFaces; ++f)
@@ -44,7 +64,8 @@ Report blend_weights(int numFaces,
       freeIndex[f] = numFree++;
     }
   }
-  if (numFree == 0)
+  fieldW.assign(static_cast<size_t>(numFields), W);
+  if (numFree == 0 || numFields == 0)
   {
     return report;
   }
@@ -117,7 +138,6 @@ Report blend_weights(int numFaces,
     return report;
   }
 
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
   const auto unknownOf = [&](int f) { return freeIndex[f] >= 0 ? unknown[freeIndex[f]] : -1; };
   const auto pairs = [&](const auto& emit)
   {
@@ -133,69 +153,86 @@ Report blend_weights(int numFaces,
       }
     }
   };
-  const auto values = [&](const auto& add)
-  {
-    for (size_t d = 0; d < duals.size(); ++d)
-    {
-      const DualEdge& e = duals[d];
-      const int f0 = e.face[0], f1 = e.face[1];
-      if (!active(f0) || !active(f1))
-      {
-        continue;
-      }
-      const int i0 = unknownOf(f0), i1 = unknownOf(f1);
-      const double w = bending[static_cast<Eigen::Index>(d)];
-      if (i0 >= 0 && i1 >= 0)
-      {
-        add(i0, i0, w);
-        add(i1, i1, w);
-        add(std::max(i0, i1), std::min(i0, i1), -w);
-      }
-      else if (i0 >= 0)
-      {
-        add(i0, i0, w);
-        rhs(i0, anchorOfFace[f1]) += w;
-      }
-      else if (i1 >= 0)
-      {
-        add(i1, i1, w);
-        rhs(i1, anchorOfFace[f0]) += w;
-      }
-    }
-  };
-  SparseMatrix L = assemble_lower(numUnknowns, pairs, values);
-  if (progress && !progress(0.2))
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  }
+  // Every field's Laplacian has the pattern of the dual graph on the unknowns: one symbolic
+  // analysis, then one numeric factorization per field.
   SparseSPDSolver solver;
-  if (!solver.factorize(L))
+  for (int c = 0; c < numFields; ++c)
   {
-    return report.fail("blend-weight Laplacian: " + solver.error());
-  }
-  if (progress && !progress(0.7))
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  }
-  Eigen::MatrixXd x = rhs;
-  solver.solve(x);
-  // One step of iterative refinement. With uniform stiffness the Laplacian's entries are small
-  // integers, which an LDL^T factorization happens to treat more exactly than the LL^T one of
-  // the solver (measured on a 60k-face torus: 1e-11 against 1e-13 from the exact weights); one
-  // step gives back more than the difference (5e-14) for one more back-substitution.
-  rhs -= L.selfadjointView<Eigen::Lower>() * x;
-  solver.solve(rhs);
-  rhs += x;
-  L = SparseMatrix();
-  for (int f = 0; f < numFaces; ++f)
-  {
-    const int i = freeIndex[f];
-    if (i >= 0 && unknown[i] >= 0)
+    const auto& bending = bendings[static_cast<size_t>(c)];
+    const auto fraction = [&](double f) { return (c + f) / numFields; };
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
+    const auto values = [&](const auto& add)
     {
-      W.row(f) = rhs.row(unknown[i]);
+      for (size_t d = 0; d < duals.size(); ++d)
+      {
+        const DualEdge& e = duals[d];
+        const int f0 = e.face[0], f1 = e.face[1];
+        if (!active(f0) || !active(f1))
+        {
+          continue;
+        }
+        const int i0 = unknownOf(f0), i1 = unknownOf(f1);
+        const double w = bending[static_cast<Eigen::Index>(d)];
+        if (i0 >= 0 && i1 >= 0)
+        {
+          add(i0, i0, w);
+          add(i1, i1, w);
+          add(std::max(i0, i1), std::min(i0, i1), -w);
+        }
+        else if (i0 >= 0)
+        {
+          add(i0, i0, w);
+          rhs(i0, anchorOfFace[f1]) += w;
+        }
+        else if (i1 >= 0)
+        {
+          add(i1, i1, w);
+          rhs(i1, anchorOfFace[f0]) += w;
+        }
+      }
+    };
+    SparseMatrix L = assemble_lower(numUnknowns, pairs, values);
+    if (aborted(fraction(0.2)))
+    {
+      report.aborted = true;
+      return report.fail("aborted");
     }
+    if ((c == 0 && !solver.analyzePattern(L)) || !solver.factorizeNumeric(L))
+    {
+      return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field " + std::to_string(c + 1) + ": "
+                                        : std::string("blend-weight Laplacian: ")) +
+                         solver.error());
+    }
+    if (aborted(fraction(0.7)))
+    {
+      report.aborted = true;
+      return report.fail("aborted");
+    }
+    Eigen::MatrixXd x = rhs;
+    solver.solve(x);
+    // One step of iterative refinement. With uniform stiffness the Laplacian's entries are
+    // small integers, which an LDL^T factorization happens to treat more exactly than the LL^T
+    // one of the solver (measured on a 60k-face torus: 1e-11 against 1e-13 from the exact
+    // weights); one step gives back more than the difference (5e-14) for one more
+    // back-substitution.
+    rhs -= L.selfadjointView<Eigen::Lower>() * x;
+    solver.solve(rhs);
+    rhs += x;
+    L = SparseMatrix();
+    Weights& Wc = fieldW[static_cast<size_t>(c)];
+    for (int f = 0; f < numFaces; ++f)
+    {
+      const int i = freeIndex[f];
+      if (i >= 0 && unknown[i] >= 0)
+      {
+        Wc.row(f) = rhs.row(unknown[i]);
+      }
+    }
+  }
+  if (counts)
+  {
+    counts->analyses += solver.analysisCount();
+    counts->numericFactorizations += solver.numericFactorizationCount();
   }
   return report;
 }

@@ -6,6 +6,13 @@
 
 namespace mdcore
 {
+/// Factorization work done by blend_weights (added to the counters, for tests and statistics).
+struct BlendSolveCounts
+{
+  int analyses = 0;              ///< symbolic analyses of a Laplacian's pattern
+  int numericFactorizations = 0; ///< numeric factorizations
+};
+
 /// Inputs:
 ///   numFaces      #F
 ///   duals         dual edges of the mesh
@@ -28,5 +35,21 @@ Report blend_weights(int numFaces,
   const std::vector<char>& activeFace,
   const std::vector<long long>& faceLabel,
   Weights& W,
-  const ProgressFunction& progress = {});
+  const ProgressFunction& progress = {},
+  BlendSolveCounts* counts = nullptr);
+
+/// blend_weights for several stiffness fields on the same dual graph and anchors (the three
+/// axes of anisotropic bending): the components, the unknowns and the symbolic analysis of the
+/// Laplacian are computed once, then one numeric factorization and solve per field.
+/// W[c] are the weights of bendings[c]; on failure the error names the field (1-based).
+Report blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  std::vector<Weights>& W,
+  const ProgressFunction& progress = {},
+  BlendSolveCounts* counts = nullptr);
 } // namespace mdcore

@@ -276,49 +276,37 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     return !aborted;
   };
   const bool concurrent = std::thread::hardware_concurrency() > 1;
+  BlendSolveCounts weightCounts;
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]()
     {
       this->AxisW.clear();
+      const auto step = [&](double f)
+      {
+        weightsFraction = f;
+        return !abortRequested.load();
+      };
       if (P.axisBending.empty())
       {
-        return blend_weights(m,
-          P.duals,
-          P.bending,
-          P.anchorOfFace,
-          k,
-          P.region,
-          P.faceLabel,
-          this->W,
-          [&](double f)
-          {
-            weightsFraction = f;
-            return !abortRequested.load();
-          });
+        return blend_weights(
+          m, P.duals, P.bending, P.anchorOfFace, k, P.region, P.faceLabel, this->W, step, &weightCounts);
       }
-      // Anisotropic: one weight solve per axis (same graph, other stiffness); the scales
-      // blend with the mean weights.
-      std::vector<Weights> axisW(3);
-      Report r;
-      for (int c = 0; c < 3; ++c)
+      // Anisotropic: one weight solve per axis (same graph, one symbolic analysis, other
+      // stiffness); the scales blend with the mean weights.
+      std::vector<Weights> axisW;
+      const Report r = blend_weights(m,
+        P.duals,
+        { P.axisBending[0], P.axisBending[1], P.axisBending[2] },
+        P.anchorOfFace,
+        k,
+        P.region,
+        P.faceLabel,
+        axisW,
+        step,
+        &weightCounts);
+      if (!r.ok)
       {
-        r = blend_weights(m,
-          P.duals,
-          P.axisBending[c],
-          P.anchorOfFace,
-          k,
-          P.region,
-          P.faceLabel,
-          axisW[c],
-          [&](double f)
-          {
-            weightsFraction = (c + f) / 3.0;
-            return !abortRequested.load();
-          });
-        if (!r.ok)
-        {
-          return r;
-        }
+        return r;
       }
       this->W = (axisW[0] + axisW[1] + axisW[2]) / 3.0;
       this->AxisW = std::move(axisW);
@@ -375,6 +363,8 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     return report;
   }
   ++this->Stats.factorizations;
+  this->Stats.weightAnalyses = weightCounts.analyses;
+  this->Stats.weightFactorizations = weightCounts.numericFactorizations;
   this->IsPrepared = true;
   return report;
 }

@@ -35,6 +35,10 @@ struct DeformerStatistics
   Eigen::Index freeFaces = 0;
   Eigen::Index factorNonZeros = 0; ///< of the position system's L
   int degenerateFaces = 0;
+  /// Step 1 of the last prepare(): symbolic analyses and numeric factorizations of the
+  /// blend-weight Laplacian (1 and 1 isotropic; 1 and 3 anisotropic: the axes share it).
+  int weightAnalyses = 0;
+  int weightFactorizations = 0;
 };
 
 class MaterialDeformer

@@ -531,45 +531,56 @@ Symbolic fill_reducing_analysis(const SparseMatrix& A)
   }
   return amdFlops < nd.flops ? analyze(G, std::move(amdOrder)) : nd;
 }
+
+/// A itself if it is compressed, else a compressed copy in storage.
+const SparseMatrix& compressed(const SparseMatrix& A, SparseMatrix& storage)
+{
+  if (A.isCompressed())
+  {
+    return A;
+  }
+  storage = A;
+  storage.makeCompressed();
+  return storage;
+}
 } // namespace
 
 /// Supernodal Cholesky factor P A P^T = L L^T. Supernode J owns the columns
 /// [super[J], super[J+1]); its rows rows[rowStart[J]..rowStart[J+1]) start with those columns;
 /// its values are a dense column-major (#rows by #columns) block at value + valueStart[J].
+/// analyze() computes everything but the values (it depends on the pattern only); numeric()
+/// fills the values for any matrix with that pattern.
 struct SupernodalFactor
 {
   int size = 0;
-  std::vector<int> order; ///< order[k]: original index of pivot k
-  std::vector<int> super, rowStart;
+  std::vector<int> order;    ///< order[k]: original index of pivot k
+  std::vector<int> position; ///< inverse of order
+  std::vector<int> super, rowStart, columnSuper;
   LargeVector<int> rows;
   std::vector<Offset> valueStart;
   LargeArray<double> value;
   std::vector<double> inverseDiagonal; ///< 1 / L_jj
   int maxRows = 0;
 
-  /// Returns an empty string or why the factorization failed.
-  std::string factorize(const SparseMatrix& A);
+  /// Ordering and supernodal structure of the lower triangle A (compressed).
+  void analyze(const SparseMatrix& A);
+  /// Returns an empty string or why the factorization failed. A: compressed, with the pattern
+  /// analyze() saw.
+  std::string numeric(const SparseMatrix& A);
 };
 
-std::string SupernodalFactor::factorize(const SparseMatrix& Ain)
+void SupernodalFactor::analyze(const SparseMatrix& A)
 {
-  SparseMatrix compressed;
-  const SparseMatrix* Aptr = &Ain;
-  if (!Ain.isCompressed())
-  {
-    compressed = Ain;
-    compressed.makeCompressed();
-    Aptr = &compressed;
-  }
-  const SparseMatrix& A = *Aptr;
   const int n = this->size = static_cast<int>(A.rows());
+  this->value.reset();
 
   // ---- ordering (postordered) and column counts
   Symbolic S = fill_reducing_analysis(A);
   this->order = std::move(S.order);
+  this->position = std::move(S.position);
   const std::vector<int>& parent = S.parent;
   const std::vector<int>& count = S.count;
-  const Csc lower = permuted_lower(A, S.position);
+  const Csc lower = permuted_lower(A, this->position);
   // ---- fundamental supernodes: runs of columns j, j+1, ... where j+1 is j's only child and
   // column j's structure is column j+1's plus j. No relaxed amalgamation: its explicit zeros
   // cost the interactive back-substitution more than they save the factorization (measured
@@ -593,7 +604,8 @@ std::string SupernodalFactor::factorize(const SparseMatrix& Ain)
   numChildren = {};
   const int ns = static_cast<int>(this->super.size());
   this->super.push_back(n);
-  std::vector<int> columnSuper(static_cast<size_t>(n));
+  std::vector<int>& columnSuper = this->columnSuper;
+  columnSuper.resize(static_cast<size_t>(n));
   for (int J = 0; J < ns; ++J)
   {
     std::fill(columnSuper.begin() + this->super[J], columnSuper.begin() + this->super[J + 1], J);
@@ -667,9 +679,20 @@ std::string SupernodalFactor::factorize(const SparseMatrix& Ain)
     this->valueStart.push_back(
       this->valueStart.back() + static_cast<Offset>(r) * (this->super[J + 1] - this->super[J]));
   }
-  this->value.reset(static_cast<size_t>(this->valueStart.back())); // untouched until used
+}
 
-  // ---- numeric: left-looking supernodal Cholesky
+std::string SupernodalFactor::numeric(const SparseMatrix& A)
+{
+  const int n = this->size;
+  const int ns = static_cast<int>(this->super.size()) - 1;
+  const std::vector<int>& columnSuper = this->columnSuper;
+  const Csc lower = permuted_lower(A, this->position);
+  if (!this->value.get())
+  {
+    this->value.reset(static_cast<size_t>(this->valueStart.back())); // untouched until used
+  }
+
+  // ---- left-looking supernodal Cholesky
   std::vector<int> map(static_cast<size_t>(n));
   std::vector<int> updateHead(static_cast<size_t>(ns), -1), updateNext(static_cast<size_t>(ns), -1);
   std::vector<int> nextRow(static_cast<size_t>(ns), 0); // per finished supernode: its next row to use
@@ -762,6 +785,54 @@ std::string SupernodalFactor::factorize(const SparseMatrix& Ain)
 struct SparseSPDSolver::Impl
 {
   SupernodalFactor factor;
+  // The analyzed pattern (lower triangle, CSC), to check the matrices factorizeNumeric() gets.
+  bool analyzed = false;
+  Eigen::Index rows = 0;
+  LargeVector<Offset> patternStart;
+  LargeVector<int> patternIndex;
+
+  void store_pattern(const SparseMatrix& A)
+  {
+    this->rows = A.rows();
+    this->patternStart.assign(1, 0);
+    this->patternIndex.clear();
+    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    {
+      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+      {
+        if (it.row() >= j)
+        {
+          this->patternIndex.push_back(static_cast<int>(it.row()));
+        }
+      }
+      this->patternStart.push_back(static_cast<Offset>(this->patternIndex.size()));
+    }
+  }
+
+  bool has_pattern(const SparseMatrix& A) const
+  {
+    if (!this->analyzed || A.rows() != this->rows || A.cols() != this->rows)
+    {
+      return false;
+    }
+    Offset p = 0;
+    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    {
+      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+      {
+        if (it.row() >= j && (p >= this->patternStart[j + 1] || this->patternIndex[p++] != it.row()))
+        {
+          return false;
+        }
+      }
+      if (p != this->patternStart[j + 1])
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
   mutable std::mutex workspaceMutex;
   mutable LargeVector<double> workspace;
 
@@ -836,32 +907,73 @@ bool SparseSPDSolver::available(Backend backend)
 #endif
 }
 
-bool SparseSPDSolver::factorize(const SparseMatrix& A)
+bool SparseSPDSolver::analyzePattern(const SparseMatrix& Ain)
 {
-  this->Size = A.rows();
   this->Error.clear();
+  this->Size = 0;
+  this->P->analyzed = false;
+  if (Ain.rows() != Ain.cols())
+  {
+    this->Error = "the matrix is not square";
+    return false;
+  }
+  SparseMatrix storage;
+  const SparseMatrix& A = compressed(Ain, storage);
   if (this->Kind == Backend::Cholmod)
   {
 #ifdef MDCORE_HAVE_CHOLMOD
-    this->P->cholmod.compute(A);
-    if (this->P->cholmod.info() != Eigen::Success)
-    {
-      this->Error = "CHOLMOD factorization failed: the matrix is not positive definite";
-      return false;
-    }
-    return true;
+    this->P->cholmod.analyzePattern(A);
 #else
     this->Error = "this build has no CHOLMOD";
     return false;
 #endif
   }
-  const std::string why = this->P->factor.factorize(A);
-  if (!why.empty())
+  else
+  {
+    this->P->factor.analyze(A);
+  }
+  this->P->store_pattern(A);
+  this->P->analyzed = true;
+  ++this->Analyses;
+  return true;
+}
+
+bool SparseSPDSolver::factorizeNumeric(const SparseMatrix& Ain)
+{
+  this->Error.clear();
+  this->Size = 0;
+  SparseMatrix storage;
+  const SparseMatrix& A = compressed(Ain, storage);
+  if (!this->P->has_pattern(A))
+  {
+    this->Error = this->P->analyzed ? "the matrix does not have the analyzed sparsity pattern"
+                                    : "no symbolic analysis (analyzePattern) before the numeric factorization";
+    return false;
+  }
+  if (this->Kind == Backend::Cholmod)
+  {
+#ifdef MDCORE_HAVE_CHOLMOD
+    this->P->cholmod.factorize(A);
+    if (this->P->cholmod.info() != Eigen::Success)
+    {
+      this->Error = "CHOLMOD factorization failed: the matrix is not positive definite";
+      return false;
+    }
+#endif
+  }
+  else if (const std::string why = this->P->factor.numeric(A); !why.empty())
   {
     this->Error = "Cholesky factorization failed: " + why;
     return false;
   }
+  this->Size = A.rows();
+  ++this->NumericFactorizations;
   return true;
+}
+
+bool SparseSPDSolver::factorize(const SparseMatrix& A)
+{
+  return this->analyzePattern(A) && this->factorizeNumeric(A);
 }
 
 Eigen::Index SparseSPDSolver::factorNonZeros() const

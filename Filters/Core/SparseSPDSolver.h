@@ -39,8 +39,25 @@ public:
   static bool set_default_backend(Backend backend);
 
   /// A: n by n symmetric (the lower triangle is read). Returns false if A is not positive
-  /// definite (numerically); error() then says so.
+  /// definite (numerically); error() then says so. Same as analyzePattern(A) followed by
+  /// factorizeNumeric(A).
   bool factorize(const SparseMatrix& A);
+
+  /// Symbolic analysis of A's pattern (lower triangle): fill-reducing ordering, elimination
+  /// tree and supernodal structure, the part of factorize() that does not depend on the
+  /// values. Discards any previous factorization.
+  bool analyzePattern(const SparseMatrix& A);
+
+  /// Numeric factorization of A with the last analyzePattern()'s result, for matrices that
+  /// share one pattern (e.g. one Laplacian with several stiffness fields). Returns false, with
+  /// error(), if A's pattern (its stored lower-triangle entries, explicit zeros included)
+  /// differs from the analyzed one or A is not positive definite.
+  bool factorizeNumeric(const SparseMatrix& A);
+
+  /// How many analyzePattern() / successful factorizeNumeric() calls this solver has done
+  /// (factorize() counts as one of each); makes the reuse observable.
+  int analysisCount() const { return this->Analyses; }
+  int numericFactorizationCount() const { return this->NumericFactorizations; }
 
   /// In place: B (n by 3, row-major) <- A^-1 B, the three columns in one pass.
   void solve3(Eigen::Ref<Points> B) const;
@@ -61,5 +78,7 @@ private:
   Backend Kind;
   Eigen::Index Size = 0;
   std::string Error;
+  int Analyses = 0;
+  int NumericFactorizations = 0;
 };
 } // namespace mdcore

@@ -156,16 +156,11 @@ const char* backend_name(mdcore::SparseSPDSolver::Backend b)
 }
 
 /// One case, in the child process: prints "key=value" lines on stdout.
-int run_case(const std::string& spec, const std::string& backend, int updates)
+/// The benchmark problem for a mesh spec ("torus:NV" or "obj:PATH"): unit stiffness, two
+/// small opposite patches (around the faces of smallest and largest centroid x), anchor 0
+/// pinned, anchor 1 rotated. dualMs: time of the dual graph.
+bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem, double& dualMs)
 {
-  using mdcore::SparseSPDSolver;
-  const SparseSPDSolver::Backend kind =
-    backend == "cholmod" ? SparseSPDSolver::Backend::Cholmod : SparseSPDSolver::Backend::Builtin;
-  if (!SparseSPDSolver::set_default_backend(kind))
-  {
-    std::cout << "error=backend " << backend << " not in this build\n";
-    return 1;
-  }
   mdcore::TriangleMesh mesh;
   if (spec.rfind("torus:", 0) == 0)
   {
@@ -178,12 +173,10 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
     if (!read_obj(spec.substr(4), mesh, why))
     {
       std::cout << "error=" << why << "\n";
-      return 1;
+      return false;
     }
   }
   const int m = static_cast<int>(mesh.F.rows());
-
-  // Two small opposite patches: around the faces of smallest and largest centroid x.
   Eigen::MatrixX3d centroid(m, 3);
   for (int f = 0; f < m; ++f)
   {
@@ -196,7 +189,7 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
     hi = centroid(f, 0) > centroid(hi, 0) ? f : hi;
   }
   const int patch = std::max(6, m / 200);
-  mdcore::DeformProblem problem;
+  problem = {};
   problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
   grow_patch(centroid, lo, patch, 0, problem.anchorOfFace);
   grow_patch(centroid, hi, patch, 1, problem.anchorOfFace);
@@ -204,13 +197,32 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
   problem.pinned = { 1, 0 }; // anchor 0 pinned, anchor 1 rotated
   auto t = Clock::now();
   problem.duals = mdcore::dual_edges(mesh.F, static_cast<int>(mesh.V.rows()));
-  const double dualMs = ms_since(t);
-  problem.rest = mesh.V;
-  problem.faces = mesh.F;
+  dualMs = ms_since(t);
+  problem.rest = std::move(mesh.V);
+  problem.faces = std::move(mesh.F);
   problem.shear = Eigen::VectorXd::Ones(m);
   problem.bending = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(problem.duals.size()));
-  mesh = {};
-  centroid.resize(0, 3);
+  return true;
+}
+
+int run_case(const std::string& spec, const std::string& backend, int updates)
+{
+  using mdcore::SparseSPDSolver;
+  const SparseSPDSolver::Backend kind =
+    backend == "cholmod" ? SparseSPDSolver::Backend::Cholmod : SparseSPDSolver::Backend::Builtin;
+  if (!SparseSPDSolver::set_default_backend(kind))
+  {
+    std::cout << "error=backend " << backend << " not in this build\n";
+    return 1;
+  }
+  mdcore::DeformProblem problem;
+  double dualMs = 0.0;
+  if (!make_bench_problem(spec, problem, dualMs))
+  {
+    return 1;
+  }
+  const int m = static_cast<int>(problem.faces.rows());
+  auto t = Clock::now();
 
   // Preparation: blend weights and both factorizations (the deformer runs the two steps on
   // two threads when the machine has more than one core).
@@ -337,6 +349,85 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
   return 0;
 }
 
+/// Isotropic against anisotropic bending (three random per-axis fields) on the same mesh and
+/// anchors, in one process: prepare() alternating between the two (after one cold call of
+/// each), then updates of each. Prints key=value lines like run_case.
+int run_aniso_case(const std::string& spec, int updates)
+{
+  mdcore::DeformProblem iso;
+  double dualMs = 0.0;
+  if (!make_bench_problem(spec, iso, dualMs))
+  {
+    return 1;
+  }
+  mdcore::DeformProblem aniso = iso;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> stiffness(0.05, 1.0);
+  aniso.axisBending.resize(3);
+  for (Eigen::VectorXd& field : aniso.axisBending)
+  {
+    field.resize(iso.bending.size());
+    for (Eigen::Index d = 0; d < field.size(); ++d)
+    {
+      field[d] = stiffness(rng);
+    }
+  }
+  mdcore::MaterialDeformer isoDeformer, anisoDeformer;
+  std::vector<double> isoPrepare, anisoPrepare;
+  for (int round = 0; round < 3; ++round)
+  {
+    for (int which = 0; which < 2; ++which)
+    {
+      mdcore::DeformProblem p = which == 0 ? iso : aniso;
+      mdcore::MaterialDeformer& d = which == 0 ? isoDeformer : anisoDeformer;
+      const auto t = Clock::now();
+      const mdcore::Report r = d.prepare(std::move(p));
+      const double dt = ms_since(t);
+      if (!r.ok)
+      {
+        std::cout << "error=prepare: " << r.error << "\n";
+        return 1;
+      }
+      if (round > 0) // the first round is the cold one
+      {
+        (which == 0 ? isoPrepare : anisoPrepare).push_back(dt);
+      }
+    }
+  }
+  std::vector<mdcore::AnchorTransform> transforms(2);
+  transforms[1].axis = Eigen::Vector3d(0.0, 1.0, 1.0);
+  std::vector<double> isoUpdate, anisoUpdate;
+  mdcore::Points out;
+  for (int i = 0; i <= updates; ++i)
+  {
+    transforms[1].angleDegrees = 20.0 + 3.0 * i;
+    for (int which = 0; which < 2; ++which)
+    {
+      mdcore::MaterialDeformer& d = which == 0 ? isoDeformer : anisoDeformer;
+      const auto t = Clock::now();
+      const mdcore::Report r = d.deform(transforms, out);
+      const double dt = ms_since(t);
+      if (!r.ok || !out.allFinite())
+      {
+        std::cout << "error=deform: " << (r.ok ? "non-finite result" : r.error) << "\n";
+        return 1;
+      }
+      if (i > 0)
+      {
+        (which == 0 ? isoUpdate : anisoUpdate).push_back(dt);
+      }
+    }
+  }
+  const mdcore::DeformerStatistics& stats = anisoDeformer.statistics();
+  std::cout << "faces=" << iso.faces.rows() << "\n"
+            << "iso_prepare_ms=" << median(isoPrepare) << "\n"
+            << "aniso_prepare_ms=" << median(anisoPrepare) << "\n"
+            << "iso_update_ms=" << median(isoUpdate) << "\n"
+            << "aniso_update_ms=" << median(anisoUpdate) << "\n"
+            << "weight_solves=" << stats.weightAnalyses << "/" << stats.weightFactorizations << "\n";
+  return 0;
+}
+
 /// Runs one case in a fresh process (fork + exec of this executable) and parses its output.
 Row run_child(const char* self, const std::string& spec, const std::string& backend, int updates)
 {
@@ -421,7 +512,8 @@ int main(int argc, char** argv)
 {
   if (argc == 5 && std::strcmp(argv[1], "--child") == 0)
   {
-    return run_case(argv[2], argv[3], std::max(1, std::atoi(argv[4])));
+    return std::strcmp(argv[3], "aniso") == 0 ? run_aniso_case(argv[2], std::max(1, std::atoi(argv[4])))
+                                              : run_case(argv[2], argv[3], std::max(1, std::atoi(argv[4])));
   }
   using mdcore::SparseSPDSolver;
   long long maxFaces = -1;
@@ -560,6 +652,55 @@ int main(int argc, char** argv)
       std::cout << line << std::endl;
     }
   }
+
+  // Anisotropic bending (DESIGN.md section 6) against isotropic, built-in backend.
+  std::cout << "\nAnisotropic (three per-axis bending fields) vs isotropic, same mesh and anchors, one process "
+               "per row;\nprep = median of 2 warm prepare() calls of each (alternating), update = median of "
+            << updates << " deform() calls of each\n(contract: aniso prep <= 3.5x, update <= 1.5x)\n\n";
+  std::snprintf(header,
+    sizeof header,
+    "%-16s %8s %9s %9s %7s %9s %9s %7s %8s",
+    "mesh",
+    "faces",
+    "iso prep",
+    "ani prep",
+    "ratio",
+    "iso upd",
+    "ani upd",
+    "ratio",
+    "weights");
+  std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
+  for (const Case& c : cases)
+  {
+    if ((maxFaces >= 0 && c.faces > maxFaces) || (c.spec.rfind("obj:", 0) == 0 && !std::ifstream(c.spec.substr(4))))
+    {
+      continue;
+    }
+    const Row r = run_child(argv[0], c.spec, "aniso", updates);
+    if (r.kv.count("error"))
+    {
+      std::cout << c.name << " [aniso]: FAILED (" << r.get("error") << ")\n";
+      ++failures;
+      continue;
+    }
+    const double ip = std::atof(r.get("iso_prepare_ms").c_str()), ap = std::atof(r.get("aniso_prepare_ms").c_str());
+    const double iu = std::atof(r.get("iso_update_ms").c_str()), au = std::atof(r.get("aniso_update_ms").c_str());
+    char line[512];
+    std::snprintf(line,
+      sizeof line,
+      "%-16s %8s %9.1f %9.1f %7.2f %9.3f %9.3f %7.2f %8s",
+      c.name.c_str(),
+      r.get("faces").c_str(),
+      ip,
+      ap,
+      ap / ip,
+      iu,
+      au,
+      au / iu,
+      r.get("weight_solves").c_str());
+    std::cout << line << std::endl;
+  }
+  std::cout << "weights = symbolic analyses / numeric factorizations of the blend-weight Laplacian\n";
   std::cout << "\nload average at end: " << load() << "\n";
   return failures == 0 ? 0 : 1;
 }

@@ -591,3 +591,80 @@ TEST(MaterialDeformer, AbortFromProgressLeavesTheDeformerUnprepared)
   EXPECT_EQ(seen.back(), 1.0);
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
 }
+
+// DESIGN.md section 6: with phi^1 = phi^2 = phi^3 = phi the anisotropic deformation is the
+// isotropic one, in any frame; the three axes share one symbolic analysis.
+TEST(MaterialDeformer, AnisotropicWithEqualFieldsIsIsotropic)
+{
+  std::mt19937 rng(41);
+  for (const MeshSetup& s : setups())
+  {
+    SCOPED_TRACE(s.name);
+    const Eigen::VectorXd psi = random_vector(rng, s.mesh.F.rows(), 0.5, 3.0);
+    std::vector<char> pinned(s.k, 0);
+    pinned[0] = 1;
+    const DeformProblem iso = make_problem(s.mesh, s.anchor, s.k, pinned, psi);
+    DeformProblem aniso = iso;
+    aniso.bending = random_vector(rng, static_cast<Eigen::Index>(iso.duals.size()), 0.01, 1.0);
+    DeformProblem isoPhi = iso;
+    isoPhi.bending = aniso.bending;
+    aniso.axisBending.assign(3, aniso.bending);
+    MaterialDeformer a, b;
+    ASSERT_TRUE(a.prepare(isoPhi).ok);
+    ASSERT_TRUE(b.prepare(aniso).ok);
+    EXPECT_EQ(a.statistics().weightAnalyses, 1);
+    EXPECT_EQ(a.statistics().weightFactorizations, 1);
+    EXPECT_EQ(b.statistics().weightAnalyses, 1);
+    EXPECT_EQ(b.statistics().weightFactorizations, 3);
+    ASSERT_TRUE(b.anisotropic());
+    for (int trial = 0; trial < 3; ++trial)
+    {
+      const std::vector<AnchorTransform> T = random_transforms(rng, s.k);
+      const Eigen::Matrix3d frame = trial == 0
+                                      ? Eigen::Matrix3d(Eigen::Matrix3d::Identity())
+                                      : Eigen::Matrix3d(rotation_from_vector(2.0 * random_unit(rng)).transpose());
+      Points X, Y;
+      ASSERT_TRUE(a.deform(T, X).ok);
+      ASSERT_TRUE(b.deform(T, Y, frame).ok);
+      EXPECT_LT(max_abs_diff(X, Y), 1e-9 * diagonal(X));
+    }
+  }
+}
+
+// Per-axis fields really act per axis: a rotation about the axis whose field is uniform spreads
+// like the uniform isotropic material, whatever the other axes' fields are (no scales: those
+// blend with the mean of the axes' weights).
+TEST(MaterialDeformer, AnisotropicAxesAreIndependent)
+{
+  std::mt19937 rng(42);
+  const MeshSetup s = setups().front();
+  const DeformProblem uniform = make_problem(s.mesh, s.anchor, s.k, { 1, 0, 0 });
+  DeformProblem aniso = uniform;
+  const Eigen::Index nd = static_cast<Eigen::Index>(uniform.duals.size());
+  aniso.axisBending = {
+    Eigen::VectorXd::Ones(nd), random_vector(rng, nd, 0.01, 1.0), random_vector(rng, nd, 0.01, 1.0)
+  };
+  MaterialDeformer a, b;
+  ASSERT_TRUE(a.prepare(uniform).ok);
+  ASSERT_TRUE(b.prepare(aniso).ok);
+  std::vector<AnchorTransform> T(s.k);
+  T[1].axis = Eigen::Vector3d::UnitX();
+  T[1].angleDegrees = 70.0;
+  T[2].axis = Eigen::Vector3d::UnitX();
+  T[2].angleDegrees = -40.0;
+  Points X, Y;
+  ASSERT_TRUE(a.deform(T, X).ok);
+  ASSERT_TRUE(b.deform(T, Y).ok);
+  EXPECT_LT(max_abs_diff(X, Y), 1e-9 * diagonal(X)) << "rotation about axis 1, whose field is uniform";
+  T[1].axis = Eigen::Vector3d::UnitY();
+  ASSERT_TRUE(a.deform(T, X).ok);
+  ASSERT_TRUE(b.deform(T, Y).ok);
+  EXPECT_GT(max_abs_diff(X, Y), 1e-3 * diagonal(X)) << "rotation about axis 2, whose field is not";
+  // The same in a rotated frame: the field of the frame's first axis is uniform.
+  const Eigen::Matrix3d frame = rotation_from_vector(Eigen::Vector3d(0.3, -0.7, 0.4)).transpose();
+  T[1].axis = frame.row(0).transpose();
+  T[2].axis = frame.row(0).transpose();
+  ASSERT_TRUE(a.deform(T, X).ok);
+  ASSERT_TRUE(b.deform(T, Y, frame).ok);
+  EXPECT_LT(max_abs_diff(X, Y), 1e-9 * diagonal(X)) << "rotation about the frame's first axis";
+}

@@ -172,3 +172,125 @@ TEST(SparseSPDSolver, IndefiniteMatrixIsRejected)
   EXPECT_FALSE(solver.factorize(A));
   EXPECT_FALSE(solver.error().empty());
 }
+
+namespace
+{
+// 5-point Laplacian of an nx by ny grid with random positive edge weights plus a Dirichlet row
+// at node 0 (positive definite); lower triangle and full.
+SparseMatrix grid_laplacian(std::mt19937& rng, int nx, int ny)
+{
+  std::uniform_real_distribution<double> weight(0.1, 10.0);
+  std::vector<Eigen::Triplet<double>> t;
+  const auto edge = [&](int a, int b)
+  {
+    const double w = weight(rng);
+    t.emplace_back(a, a, w);
+    t.emplace_back(b, b, w);
+    t.emplace_back(std::max(a, b), std::min(a, b), -w);
+    t.emplace_back(std::min(a, b), std::max(a, b), -w);
+  };
+  for (int y = 0; y < ny; ++y)
+  {
+    for (int x = 0; x < nx; ++x)
+    {
+      if (x + 1 < nx)
+      {
+        edge(y * nx + x, y * nx + x + 1);
+      }
+      if (y + 1 < ny)
+      {
+        edge(y * nx + x, (y + 1) * nx + x);
+      }
+    }
+  }
+  t.emplace_back(0, 0, 1.0);
+  SparseMatrix A(nx * ny, nx * ny);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+/// D A D with a random positive diagonal D: another positive definite matrix, same pattern.
+SparseMatrix rescaled(std::mt19937& rng, const SparseMatrix& A)
+{
+  std::uniform_real_distribution<double> scale(0.2, 5.0);
+  Eigen::VectorXd d(A.rows());
+  for (Eigen::Index i = 0; i < d.size(); ++i)
+  {
+    d[i] = scale(rng);
+  }
+  return d.asDiagonal() * A * d.asDiagonal();
+}
+
+std::vector<SparseSPDSolver::Backend> backends()
+{
+  std::vector<SparseSPDSolver::Backend> all{ SparseSPDSolver::Backend::Builtin };
+  if (SparseSPDSolver::available(SparseSPDSolver::Backend::Cholmod))
+  {
+    all.push_back(SparseSPDSolver::Backend::Cholmod);
+  }
+  return all;
+}
+} // namespace
+
+// Several matrices of one pattern (the anisotropic blend weights' three Laplacians): one
+// symbolic analysis, one numeric factorization each, the same solutions as factoring from
+// scratch. Sizes on both sides of the nested-dissection threshold (20000).
+TEST(SparseSPDSolver, NumericRefactorizationReusesTheAnalysis)
+{
+  std::mt19937 rng(37);
+  for (const auto backend : backends())
+  {
+    for (const auto& [nx, ny] : { std::pair<int, int>{ 9, 7 }, { 40, 30 }, { 150, 150 } })
+    {
+      SCOPED_TRACE(testing::Message() << "backend " << static_cast<int>(backend) << ", grid " << nx << "x" << ny);
+      const SparseMatrix A = grid_laplacian(rng, nx, ny);
+      SparseSPDSolver shared(backend);
+      ASSERT_TRUE(shared.analyzePattern(A)) << shared.error();
+      for (int field = 0; field < 3; ++field)
+      {
+        const SparseMatrix Af = field == 0 ? A : rescaled(rng, A);
+        ASSERT_TRUE(shared.factorizeNumeric(Af)) << shared.error();
+        SparseSPDSolver fresh(backend);
+        ASSERT_TRUE(fresh.factorize(Af)) << fresh.error();
+        const Points B = Points::Random(Af.rows(), 3);
+        Points X = B, Y = B;
+        shared.solve3(X);
+        fresh.solve3(Y);
+        EXPECT_EQ(shared.size(), Af.rows());
+        EXPECT_LT((X - Y).norm() / Y.norm(), 1e-12);
+        EXPECT_LT((Af * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-9);
+      }
+      EXPECT_EQ(shared.analysisCount(), 1);
+      EXPECT_EQ(shared.numericFactorizationCount(), 3);
+    }
+  }
+}
+
+TEST(SparseSPDSolver, NumericRefactorizationChecksThePattern)
+{
+  std::mt19937 rng(38);
+  for (const auto backend : backends())
+  {
+    SparseSPDSolver solver(backend);
+    const SparseMatrix A = grid_laplacian(rng, 6, 5);
+    EXPECT_FALSE(solver.factorizeNumeric(A));
+    EXPECT_NE(solver.error().find("no symbolic analysis"), std::string::npos) << solver.error();
+    ASSERT_TRUE(solver.analyzePattern(A));
+    // One more off-diagonal pair (2, 17): another pattern.
+    SparseMatrix B = A;
+    B.coeffRef(17, 2) = -0.5;
+    B.coeffRef(2, 17) = -0.5;
+    B.coeffRef(2, 2) += 0.5;
+    B.coeffRef(17, 17) += 0.5;
+    EXPECT_FALSE(solver.factorizeNumeric(B));
+    EXPECT_NE(solver.error().find("does not have the analyzed sparsity pattern"), std::string::npos) << solver.error();
+    EXPECT_FALSE(solver.factorizeNumeric(grid_laplacian(rng, 5, 6).topLeftCorner(29, 29)));
+    // Not positive definite, right pattern: rejected, and the analysis is still usable.
+    SparseMatrix C = A;
+    C.coeffRef(0, 0) = -100.0;
+    EXPECT_FALSE(solver.factorizeNumeric(C));
+    EXPECT_TRUE(solver.factorizeNumeric(A)) << solver.error();
+    EXPECT_EQ(solver.analysisCount(), 1);
+    EXPECT_EQ(solver.numericFactorizationCount(), 1);
+  }
+}

@@ -4,6 +4,7 @@
 set(figure_tests
   TestFig1TentacleCurl
   TestFig4BarTwistBend
+  TestFig10AnisotropicBar
   TestFig14ScaledHead)
 
 set(figure_sources)

@@ -119,6 +119,18 @@ inline void AddAnchorIds(vtkPolyData* mesh, const std::function<int(vtkIdType)>&
   mesh->GetCellData()->AddArray(a);
 }
 
+/// A bar along x of the given length: "AnchorId" 0 on the near end cap (x = 0), 1 on the far
+/// one (x = length), free elsewhere.
+inline void AddEndCapAnchors(vtkPolyData* bar, double length)
+{
+  AddAnchorIds(bar,
+    [&](vtkIdType f)
+    {
+      const double x = CellCentroid(bar, f).x;
+      return x < 1e-9 ? 0 : (x > length - 1e-9 ? 1 : -1);
+    });
+}
+
 /// Best-fit rotation angle (radians, in (-pi, pi]) about the unit axis `axis` that maps the
 /// rest offsets (rest[i] - restCentre) to the deformed offsets (def[i] - defCentre), both
 /// projected onto the plane perpendicular to the axis.
@@ -142,6 +154,27 @@ inline double RotationAbout(const Vec3& axis, const std::vector<Vec3>& rest, con
     cosSum += r.dot(d);
   }
   return std::atan2(sinSum, cosSum);
+}
+
+/// Cross-sections of a bar along x: for each lattice plane x = i length / count
+/// (i = 0..count), the rest points in it and the same points in the deformed mesh.
+struct CrossSection
+{
+  std::vector<Vec3> rest, deformed;
+};
+inline std::vector<CrossSection> CrossSections(vtkPolyData* rest, vtkPolyData* deformed, int count, double length)
+{
+  std::vector<CrossSection> sections(static_cast<size_t>(count) + 1);
+  for (vtkIdType p = 0; p < rest->GetNumberOfPoints(); ++p)
+  {
+    const long i = std::lround(Point(rest, p).x * count / length);
+    if (i >= 0 && i <= count)
+    {
+      sections[i].rest.push_back(Point(rest, p));
+      sections[i].deformed.push_back(Point(deformed, p));
+    }
+  }
+  return sections;
 }
 
 /// Wraps an angle difference into (-pi, pi].

@@ -11,8 +11,6 @@
 #include "vtkMaterialDeform.h"
 #include "vtkRegressionTestImage.h"
 
-#include <map>
-
 namespace
 {
 using figtest::Vec3;
@@ -56,22 +54,11 @@ Result Deform(vtkPolyData* rest, bool stiffMiddle, const Vec3& axis, double angl
     return r;
   }
 
-  // Cross-sections: the points of each lattice plane x = i LX / NX.
-  std::map<int, std::vector<vtkIdType>> rings;
-  for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
-  {
-    rings[static_cast<int>(std::lround(figtest::Point(input, p).x * NX / LX))].push_back(p);
-  }
+  const std::vector<figtest::CrossSection> rings = figtest::CrossSections(input, r.deformed, NX, LX);
   double previous = 0, total = 0;
   for (int i = 0; i <= NX; ++i)
   {
-    std::vector<Vec3> a, b;
-    for (vtkIdType p : rings[i])
-    {
-      a.push_back(figtest::Point(input, p));
-      b.push_back(figtest::Point(r.deformed, p));
-    }
-    const double theta = figtest::RotationAbout(axis, a, b);
+    const double theta = figtest::RotationAbout(axis, rings[i].rest, rings[i].deformed);
     if (i > 0)
     {
       total += figtest::WrapAngle(theta - previous);
@@ -95,12 +82,7 @@ int TestFig4BarTwistBend(int argc, char* argv[])
   figtest::Checker check("TestFig4BarTwistBend");
   const auto bar = figtest::ToPolyData(mdcore::make_box(LX, LY, LZ, NX, NY, NZ));
   // Anchors: the near (x = 0) and far (x = LX) end caps.
-  figtest::AddAnchorIds(bar,
-    [&](vtkIdType f)
-    {
-      const double x = figtest::CellCentroid(bar, f).x;
-      return x < 1e-9 ? 0 : (x > LX - 1e-9 ? 1 : -1);
-    });
+  figtest::AddEndCapAnchors(bar, LX);
 
   const Vec3 xAxis(1, 0, 0), zAxis(0, 0, 1);
   const Result twistUniform = Deform(bar, false, xAxis, TwistDegrees);
