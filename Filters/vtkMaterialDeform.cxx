@@ -34,7 +34,7 @@ using namespace vtkMaterialDeformDetail;
 vtkMaterialDeform::vtkMaterialDeform()
   : Internal(new Internals)
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
   this->SetAnchorIdArray("AnchorId");
   this->SetInputArrayToProcess(ShearArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
   this->SetInputArrayToProcess(BendingArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
@@ -52,7 +52,7 @@ int vtkMaterialDeform::FillInputPortInformation(int port, vtkInformation* info)
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
     return 1;
   }
-  if (port == 1)
+  if (port == 1 || port == 2)
   {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkSelection");
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
@@ -184,6 +184,9 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   }
   key.selection = selection;
   key.selectionTime = selection ? selection->GetMTime() : 0;
+  vtkSelection* region = vtkSelection::GetData(inputVector[2], 0);
+  key.region = region;
+  key.regionTime = region ? region->GetMTime() : 0;
   key.anchorArray = (!selection && this->AnchorIdArray) ? this->AnchorIdArray : "";
   for (int index = 0; index < this->GetNumberOfStiffnessArrays(); ++index)
   {
@@ -214,7 +217,7 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   return this->Deform(input, output) ? 1 : 0;
 }
 
-bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtkInformationVector**)
+bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtkInformationVector** inputVector)
 {
   Internals& I = *this->Internal;
   I.prepareWarnings.clear();
@@ -228,7 +231,6 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     return false;
   }
   vtkLogScopeF(TRACE, "MaterialDeform: prepare");
-  vtkLogStartScope(TRACE, "triangulate and dual graph");
   I.tris = Triangulate(input);
   const Triangulation& T = I.tris;
   const int m = static_cast<int>(T.faces.rows());
@@ -265,9 +267,10 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
   this->UpdateProgress(0.05);
 
-  vtkLogEndScope("triangulate and dual graph");
+  // Point messages, not scopes: a scope left open by an early error return would unbalance
+  // the logger's scope stack.
+  vtkLogF(TRACE, "triangulated: %d triangles, %zu dual edges", m, problem.duals.size());
   // ---- anchors
-  vtkLogStartScope(TRACE, "anchors");
   problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
   int k = 0;
   if (selection)
@@ -372,7 +375,34 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   problem.numAnchors = k;
   I.numAnchors = k;
 
-  vtkLogEndScope("anchors");
+  // ---- region of interest: the union of its nodes' triangles
+  if (vtkSelection* region = vtkSelection::GetData(inputVector[2], 0))
+  {
+    problem.region.assign(m, 0);
+    std::vector<char> selected;
+    for (unsigned int node = 0; node < region->GetNumberOfNodes(); ++node)
+    {
+      std::string error;
+      if (!SelectedTriangles(input, region->GetNode(node), T, selected, error))
+      {
+        vtkErrorMacro("RegionOfInterest node " << node << ": " << error);
+        return false;
+      }
+      for (int f = 0; f < m; ++f)
+      {
+        problem.region[f] = problem.region[f] || selected[f];
+      }
+    }
+    if (std::find(problem.region.begin(), problem.region.end(), 1) == problem.region.end())
+    {
+      vtkErrorMacro("RegionOfInterest selects no triangles of the input ("
+                    << region->GetNumberOfNodes()
+                    << " nodes): select the cells to deform, or disconnect it to deform the whole mesh.");
+      return false;
+    }
+  }
+
+  vtkLogF(TRACE, "%d anchors", k);
   // ---- pinned anchors
   problem.pinned.assign(k, 0);
   for (int a : this->Pinned)
@@ -518,9 +548,16 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   vtkNew<vtkPoints> points;
   points->SetDataType(input->GetPoints()->GetDataType());
   points->SetNumberOfPoints(deformed.rows());
-  for (Eigen::Index p = 0; p < deformed.rows(); ++p)
+  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData()))
   {
-    points->SetPoint(p, deformed.row(p).data());
+    std::copy_n(deformed.data(), deformed.size(), coords->GetPointer(0)); // both row-major xyz
+  }
+  else
+  {
+    for (Eigen::Index p = 0; p < deformed.rows(); ++p)
+    {
+      points->SetPoint(p, deformed.row(p).data());
+    }
   }
   output->SetPoints(points);
 

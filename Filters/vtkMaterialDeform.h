@@ -15,7 +15,11 @@
  * (a point selection selects the faces whose three points are all selected) and split
  * into edge-connected components; anchors are numbered by node order and, within a node,
  * by increasing smallest cell id. Without a selection, the integer cell array named by
- * AnchorIdArray gives the anchors (>= 0: anchor index, < 0: free).
+ * AnchorIdArray gives the anchors (>= 0: anchor index, < 0: free). Input port 2
+ * (optional): the region of interest, a vtkSelection converted to cells like the anchors
+ * (the union of its nodes). Only its faces are solved; its boundary points (those also on
+ * faces outside it) and everything outside keep their rest positions exactly, and the
+ * factorizations' size is the region's.
  *
  * Stiffness: input array 0 is the shear stiffness (cell or point scalar), input array 1
  * the bending stiffness (cell scalar, cell 3-component "per face edge", or point scalar),
@@ -26,8 +30,8 @@
  * "BlendWeights" (one component per anchor).
  *
  * @warning Caching: both factorizations depend only on the input mesh (points, cells,
- * arrays: its MTime), the selection, the stiffness array choices, AnchorIdArray and the
- * pinned set. Changing only AnchorRotations, AnchorScales or AnchorTranslations reuses
+ * arrays: its MTime), the selection, the region of interest, the stiffness array choices,
+ * AnchorIdArray and the pinned set. Changing only AnchorRotations, AnchorScales or AnchorTranslations reuses
  * them: an update is a blend plus one 3-column back-substitution. GetFactorizationCount()
  * makes this observable.
  *
@@ -55,6 +59,11 @@ public:
    * Connect the anchor selection (input port 1).
    */
   void SetSelectionConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+  /**
+   * Connect the region of interest (input port 2); nullptr for the whole mesh.
+   */
+  void SetRegionOfInterestConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(2, output); }
 
   ///@{
   /**

@@ -105,11 +105,16 @@ struct vtkMaterialDeform::Internals
     std::vector<std::pair<const void*, vtkMTimeType>> arrays;
     vtkSelection* selection = nullptr;
     vtkMTimeType selectionTime = 0;
+    vtkSelection* region = nullptr;
+    vtkMTimeType regionTime = 0;
     std::string anchorArray;
     std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
     std::vector<int> pinned;
 
-    auto tie() const { return std::tie(arrays, selection, selectionTime, anchorArray, arrayChoices, pinned); }
+    auto tie() const
+    {
+      return std::tie(arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned);
+    }
     bool operator==(const Key& o) const { return this->tie() == o.tie(); }
   };
   Key key;

@@ -45,6 +45,23 @@
           gives the anchors.
         </Documentation>
       </InputProperty>
+      <InputProperty name="RegionOfInterest" command="SetInputConnection" port_index="2"
+          panel_visibility="advanced">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkSelection"/>
+        </DataTypeDomain>
+        <Documentation>
+          Optional: the cells to deform. Any selection, converted to cells like the anchors (the union of
+          its nodes). Only these faces are solved (preparation and updates cost in proportion to the
+          region, not the mesh); the region's boundary points (those also on faces outside it) and
+          everything outside keep their rest positions exactly. Anchors outside the region are ignored
+          (warning).
+        </Documentation>
+      </InputProperty>
       <DoubleVectorProperty name="AnchorRotations" command="SetAnchorRotation"
           clean_command="RemoveAllAnchorRotations" set_number_command="SetNumberOfAnchorRotations"
           repeat_command="1" use_index="1" number_of_elements_per_command="4"

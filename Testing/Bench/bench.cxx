@@ -428,6 +428,88 @@ int run_aniso_case(const std::string& spec, int updates)
   return 0;
 }
 
+/// Region of interest (DESIGN.md section 4): a compact patch of `percent` % of the faces
+/// around the face of largest centroid x, with one anchor (a small patch at its centre,
+/// rotated; the region's boundary holds the rest). Prints key=value lines like run_case.
+int run_region_case(const std::string& spec, double percent, int updates)
+{
+  mdcore::DeformProblem problem;
+  double dualMs = 0.0;
+  if (!make_bench_problem(spec, problem, dualMs))
+  {
+    return 1;
+  }
+  const int m = static_cast<int>(problem.faces.rows());
+  Eigen::MatrixX3d centroid(m, 3);
+  for (int f = 0; f < m; ++f)
+  {
+    centroid.row(f) = (problem.rest.row(problem.faces(f, 0)) + problem.rest.row(problem.faces(f, 1)) +
+                        problem.rest.row(problem.faces(f, 2))) /
+                      3.0;
+  }
+  int hi = 0;
+  for (int f = 0; f < m; ++f)
+  {
+    hi = centroid(f, 0) > centroid(hi, 0) ? f : hi;
+  }
+  const int regionFaces = std::max(20, static_cast<int>(m * percent / 100.0));
+  Eigen::VectorXi mark = Eigen::VectorXi::Constant(m, -1);
+  grow_patch(centroid, hi, regionFaces, 0, mark);
+  problem.region.assign(static_cast<size_t>(m), 0);
+  for (int f = 0; f < m; ++f)
+  {
+    problem.region[f] = mark[f] == 0 ? 1 : 0;
+  }
+  problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
+  grow_patch(centroid, hi, std::max(6, regionFaces / 50), 0, problem.anchorOfFace);
+  problem.numAnchors = 1;
+  problem.pinned = { 0 };
+  centroid.resize(0, 3);
+  mdcore::MaterialDeformer deformer;
+  std::vector<double> prepareMs;
+  for (int round = 0; round < 3; ++round)
+  {
+    mdcore::DeformProblem p = problem;
+    const auto t = Clock::now();
+    const mdcore::Report r = deformer.prepare(std::move(p));
+    prepareMs.push_back(ms_since(t));
+    if (!r.ok)
+    {
+      std::cout << "error=prepare: " << r.error << "\n";
+      return 1;
+    }
+  }
+  std::vector<mdcore::AnchorTransform> transforms(1);
+  transforms[0].axis = Eigen::Vector3d(0.0, 1.0, 1.0);
+  std::vector<double> updateMs;
+  mdcore::Points out;
+  for (int i = 0; i <= updates; ++i)
+  {
+    transforms[0].angleDegrees = 10.0 + 2.0 * i;
+    const auto t = Clock::now();
+    const mdcore::Report r = deformer.deform(transforms, out);
+    const double dt = ms_since(t);
+    if (!r.ok || !out.allFinite())
+    {
+      std::cout << "error=deform: " << (r.ok ? "non-finite result" : r.error) << "\n";
+      return 1;
+    }
+    if (i > 0)
+    {
+      updateMs.push_back(dt);
+    }
+  }
+  prepareMs.erase(prepareMs.begin()); // the cold call
+  std::cout << "faces=" << m << "\n"
+            << "region_faces=" << regionFaces << "\n"
+            << "unknowns=" << deformer.statistics().freePoints << "\n"
+            << "dual_ms=" << dualMs << "\n"
+            << "prepare_ms=" << median(prepareMs) << "\n"
+            << "update_ms=" << median(updateMs) << "\n"
+            << "peak_mb=" << peak_rss_mb() << "\n";
+  return 0;
+}
+
 /// Runs one case in a fresh process (fork + exec of this executable) and parses its output.
 Row run_child(const char* self, const std::string& spec, const std::string& backend, int updates)
 {
@@ -512,8 +594,16 @@ int main(int argc, char** argv)
 {
   if (argc == 5 && std::strcmp(argv[1], "--child") == 0)
   {
-    return std::strcmp(argv[3], "aniso") == 0 ? run_aniso_case(argv[2], std::max(1, std::atoi(argv[4])))
-                                              : run_case(argv[2], argv[3], std::max(1, std::atoi(argv[4])));
+    const int updates = std::max(1, std::atoi(argv[4]));
+    if (std::strcmp(argv[3], "aniso") == 0)
+    {
+      return run_aniso_case(argv[2], updates);
+    }
+    if (std::strcmp(argv[3], "region") == 0)
+    {
+      return run_region_case(argv[2], 5.0, updates);
+    }
+    return run_case(argv[2], argv[3], updates);
   }
   using mdcore::SparseSPDSolver;
   long long maxFaces = -1;
@@ -701,6 +791,50 @@ int main(int argc, char** argv)
     std::cout << line << std::endl;
   }
   std::cout << "weights = symbolic analyses / numeric factorizations of the blend-weight Laplacian\n";
+
+  // Region of interest: 5 % of the faces (the contract: 5 % of 1M faces updates in < 20 ms).
+  std::cout
+    << "\nRegion of interest: a compact patch of 5 % of the faces, one rotated anchor inside, the region's "
+       "boundary fixed;\nprep = median of 2 warm prepare() calls (whole-mesh validation included, the dual graph "
+       "built before), update = median of "
+    << updates << " deform() calls\n\n";
+  std::snprintf(header,
+    sizeof header,
+    "%-16s %8s %9s %9s %9s %10s %8s",
+    "mesh",
+    "faces",
+    "region",
+    "unknowns",
+    "prep ms",
+    "update ms",
+    "peak MB");
+  std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
+  for (const Case& c : cases)
+  {
+    if ((maxFaces >= 0 && c.faces > maxFaces) || c.spec.rfind("obj:", 0) == 0)
+    {
+      continue;
+    }
+    const Row r = run_child(argv[0], c.spec, "region", updates);
+    if (r.kv.count("error"))
+    {
+      std::cout << c.name << " [region]: FAILED (" << r.get("error") << ")\n";
+      ++failures;
+      continue;
+    }
+    char line[512];
+    std::snprintf(line,
+      sizeof line,
+      "%-16s %8s %9s %9s %9s %10s %8s",
+      c.name.c_str(),
+      r.get("faces").c_str(),
+      r.get("region_faces").c_str(),
+      r.get("unknowns").c_str(),
+      fixed(r.get("prepare_ms"), 1).c_str(),
+      fixed(r.get("update_ms"), 3).c_str(),
+      fixed(r.get("peak_mb"), 0).c_str());
+    std::cout << line << std::endl;
+  }
   std::cout << "\nload average at end: " << load() << "\n";
   return failures == 0 ? 0 : 1;
 }

@@ -75,7 +75,8 @@ Reference reference_deform(const Points& rest,
   const Eigen::VectorXi& anchor,
   int k,
   const std::vector<char>& pinned,
-  const std::vector<AnchorTransform>& transforms)
+  const std::vector<AnchorTransform>& transforms,
+  const std::vector<char>& fixedAtRest = {})
 {
   const int n = static_cast<int>(rest.rows());
   const int m = static_cast<int>(F.rows());
@@ -190,6 +191,16 @@ Reference reference_deform(const Points& rest,
       ++targetCount[p];
     }
   }
+  // Points fixed at their rest positions (region boundary, points of no face): over any target.
+  for (int p = 0; p < static_cast<int>(fixedAtRest.size()); ++p)
+  {
+    if (fixedAtRest[p])
+    {
+      targetSum[p] = rest.row(p).transpose();
+      targetCount[p] = 1;
+      anyPinned = true;
+    }
+  }
   std::vector<int> column(3 * n, -1);
   std::vector<int> freeColumns;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(3 * n);
@@ -251,6 +262,68 @@ Reference reference_deform(const Points& rest,
     ref.X.row(p) = z.segment<3>(3 * p).transpose();
   }
   return ref;
+}
+
+/// DESIGN.md section 4's region of interest, by its definition: the reference on the
+/// sub-mesh of the region's faces (its dual pairs, its anchor faces), with the region's
+/// boundary points (also on faces outside it) and the points of no region face fixed at rest.
+Reference reference_deform_region(const Points& rest,
+  const Faces& F,
+  const Eigen::VectorXd& psi,
+  const std::map<FacePair, double>& phi,
+  const Eigen::VectorXi& anchor,
+  int k,
+  const std::vector<char>& pinned,
+  const std::vector<AnchorTransform>& transforms,
+  const std::vector<char>& region)
+{
+  const int n = static_cast<int>(rest.rows()), m = static_cast<int>(F.rows());
+  std::vector<int> sub(m, -1), faceOf;
+  std::vector<char> inRegion(n, 0), outside(n, 0);
+  for (int f = 0; f < m; ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      (region[f] ? inRegion : outside)[F(f, c)] = 1;
+    }
+    if (region[f])
+    {
+      sub[f] = static_cast<int>(faceOf.size());
+      faceOf.push_back(f);
+    }
+  }
+  const int ms = static_cast<int>(faceOf.size());
+  Faces Fs(ms, 3);
+  Eigen::VectorXd psis(ms);
+  Eigen::VectorXi anchors(ms);
+  for (int i = 0; i < ms; ++i)
+  {
+    Fs.row(i) = F.row(faceOf[i]);
+    psis[i] = psi[faceOf[i]];
+    anchors[i] = anchor[faceOf[i]];
+  }
+  std::map<FacePair, double> phis;
+  for (const auto& [pair, w] : phi)
+  {
+    if (sub[pair.first] >= 0 && sub[pair.second] >= 0)
+    {
+      phis[{ sub[pair.first], sub[pair.second] }] = w;
+    }
+  }
+  std::vector<char> fixed(n, 0);
+  for (int p = 0; p < n; ++p)
+  {
+    fixed[p] = !inRegion[p] || outside[p];
+  }
+  const Reference r = reference_deform(rest, Fs, psis, phis, anchors, k, pinned, transforms, fixed);
+  Reference out;
+  out.X = r.X;
+  out.W = Eigen::MatrixXd::Zero(m, k);
+  for (int i = 0; i < ms; ++i)
+  {
+    out.W.row(faceOf[i]) = r.W.row(i);
+  }
+  return out;
 }
 
 struct Case
@@ -412,4 +485,66 @@ TEST(Reference, MaterialDeformerMatchesDenseImplementation)
     }
   }
   EXPECT_EQ(compared, 2 * 3 * (6 + 6 + 6 + 6));
+}
+
+// The region of interest against its definition (reference on the region's sub-mesh with the
+// boundary fixed). Regions: a slab that leaves out the far end (so the anchor there is
+// ignored) and a half that cuts through the anchors.
+TEST(Reference, RegionOfInterestMatchesDenseImplementation)
+{
+  std::mt19937 rng(101);
+  int compared = 0;
+  for (const Case& c : cases())
+  {
+    SCOPED_TRACE(c.name);
+    const int m = static_cast<int>(c.mesh.F.rows());
+    const std::vector<FacePair> pairs = brute_force_face_pairs(c.mesh.F);
+    const auto duals = dual_edges(c.mesh.F, static_cast<int>(c.mesh.V.rows()));
+    const Eigen::Vector3d lo = c.mesh.V.colwise().minCoeff(), hi = c.mesh.V.colwise().maxCoeff();
+    for (int regionKind = 0; regionKind < 2; ++regionKind)
+    {
+      std::vector<char> region(m, 0);
+      for (int f = 0; f < m; ++f)
+      {
+        const Eigen::RowVector3d x =
+          (c.mesh.V.row(c.mesh.F(f, 0)) + c.mesh.V.row(c.mesh.F(f, 1)) + c.mesh.V.row(c.mesh.F(f, 2))) / 3.0;
+        region[f] = regionKind == 0 ? x.x() < lo.x() + 0.7 * (hi.x() - lo.x()) : x.y() < 0.5 * (lo.y() + hi.y());
+      }
+      const Eigen::VectorXd psi = random_vector(rng, m, 0.1, 10.0);
+      std::map<FacePair, double> phi;
+      for (const FacePair& p : pairs)
+      {
+        phi[p] = std::uniform_real_distribution<double>(0.1, 10.0)(rng);
+      }
+      Eigen::VectorXd bending(static_cast<Eigen::Index>(duals.size()));
+      for (size_t e = 0; e < duals.size(); ++e)
+      {
+        bending[static_cast<Eigen::Index>(e)] = phi.at({ duals[e].face[0], duals[e].face[1] });
+      }
+      for (const std::vector<char>& pattern : { std::vector<char>{ 0, 0, 0 }, std::vector<char>{ 1, 0, 1 } })
+      {
+        std::vector<char> pinned(pattern.begin(), pattern.begin() + c.k);
+        SCOPED_TRACE(::testing::Message() << "region " << regionKind << " pinned " << int(pinned[0]));
+        DeformProblem problem = make_problem(c.mesh, c.anchor, c.k, pinned, psi, bending);
+        problem.region = region;
+        MaterialDeformer deformer;
+        const Report prep = deformer.prepare(problem);
+        ASSERT_TRUE(prep.ok) << prep.error;
+        std::vector<AnchorTransform> T(c.k);
+        for (auto& t : T)
+        {
+          t = random_transform(rng);
+        }
+        Points X;
+        ASSERT_TRUE(deformer.deform(T, X).ok);
+        const Reference ref = reference_deform_region(c.mesh.V, c.mesh.F, psi, phi, c.anchor, c.k, pinned, T, region);
+        EXPECT_LT((deformer.weights() - ref.W).cwiseAbs().maxCoeff(), 1e-10);
+        const double scale = diagonal(c.mesh.V);
+        EXPECT_LT(max_abs_diff(X, ref.X) / scale, 1e-9);
+        EXPECT_GT(max_abs_diff(ref.X, c.mesh.V) / scale, 1e-2);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 4 * 2 * 2);
 }

@@ -6,6 +6,7 @@ set(python_tests
   TestMaterialDeformErrors
   TestMaterialDeformProgress
   TestAnisotropicDeform
+  TestRegionOfInterest
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
