@@ -7,6 +7,7 @@ set(python_tests
   TestMaterialDeformProgress
   TestAnisotropicDeform
   TestRegionOfInterest
+  TestTraceAndState
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
