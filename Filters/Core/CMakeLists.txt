@@ -2,13 +2,16 @@
 add_library(MaterialDeformCore STATIC
   BlendWeights.cxx
   DualGraph.cxx
+  Girth.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
+  Paint.cxx
   PrincipalAxes.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx
   SupernodalKernels.cxx
+  SurfaceDistance.cxx
   Transforms.cxx)
 set_target_properties(MaterialDeformCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(MaterialDeformCore PUBLIC cxx_std_17)

@@ -5,6 +5,9 @@ add_executable(CoreTests
   TestErrors.cxx
   TestLearnStiffness.cxx
   TestMaterialDeformer.cxx
+  TestPaintDistance.cxx
+  TestPaintGirth.cxx
+  TestPaintStiffness.cxx
   TestReference.cxx
   TestSparseSPDSolver.cxx
   TestStiffness.cxx)
