@@ -1,7 +1,8 @@
 set(classes
   vtkAnisotropicDeform
   vtkLearnStiffness
-  vtkMaterialDeform)
+  vtkMaterialDeform
+  vtkPaintStiffness)
 vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}
   SOURCES vtkMaterialDeformInternals.cxx

@@ -8,4 +8,5 @@ paraview_add_plugin(MaterialDeformation
   SERVER_MANAGER_XML
     "${CMAKE_CURRENT_SOURCE_DIR}/../xml/MaterialDeform.xml"
     "${CMAKE_CURRENT_SOURCE_DIR}/../xml/AnisotropicDeform.xml"
-    "${CMAKE_CURRENT_SOURCE_DIR}/../xml/LearnStiffness.xml")
+    "${CMAKE_CURRENT_SOURCE_DIR}/../xml/LearnStiffness.xml"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../xml/PaintStiffness.xml")
