@@ -41,7 +41,9 @@
  * Parallel (pvbatch/pvserver under MPI): every rank requests the whole input and rank 0 paints
  * and holds the output (surface distances need the whole mesh); the others are empty.
  *
- * @warning The girth is cached: it is recomputed only when the points or cells change.
+ * @warning The girth is cached: it is recomputed only when the points or cells change. Its
+ * shrinking-ball search is O(#V log #V) on elongated shapes but approaches O(#V^2) on a
+ * near-sphere (every point is about equally far from the centre), e.g. minutes at 160k points.
  *
  * @sa vtkMaterialDeform vtkAnisotropicDeform vtkLearnStiffness
  */

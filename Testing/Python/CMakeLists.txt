@@ -9,7 +9,8 @@ set(python_tests
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
-  TestLearnStiffnessCat)
+  TestLearnStiffnessCat
+  TestPaintStiffness)
 foreach (name IN LISTS python_tests)
   add_test(NAME MaterialDeform.Python.${name}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
