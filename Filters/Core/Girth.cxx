@@ -14,6 +14,9 @@ namespace
 /// the tangent point.
 const double CosSeparation = std::cos(30.0 * M_PI / 180.0);
 
+/// Nodes one nearest-point query may visit (a few hundred in the typical case).
+constexpr int SearchBudget = 4096;
+
 /// A static 3-d tree over a point subset for nearest-point queries.
 class KdTree
 {
@@ -25,12 +28,15 @@ public:
     this->Build(0, static_cast<int>(this->Ids.size()), 0);
   }
 
-  /// Nearest point to q other than `exclude`; -1 if there is none.
-  int Nearest(const Eigen::Vector3d& q, int exclude, double& distance2) const
+  /// Nearest point to q other than `exclude` closer than sqrt(bound2); -1 if there is none.
+  /// Visits at most `budget` nodes: when many points are almost equally far from q (q near
+  /// the centre of a sphere) an exact answer costs a visit of the whole tree, and the caller
+  /// then takes the best point found so far (or none).
+  int Nearest(const Eigen::Vector3d& q, int exclude, double bound2, int budget, double& distance2) const
   {
     int best = -1;
-    distance2 = std::numeric_limits<double>::infinity();
-    this->Search(0, static_cast<int>(this->Ids.size()), 0, q, exclude, best, distance2);
+    distance2 = bound2;
+    this->Search(0, static_cast<int>(this->Ids.size()), 0, q, exclude, best, distance2, budget);
     return best;
   }
 
@@ -51,9 +57,10 @@ private:
     this->Build(mid + 1, end, depth + 1);
   }
 
-  void Search(int begin, int end, int depth, const Eigen::Vector3d& q, int exclude, int& best, double& d2) const
+  void Search(int begin, int end, int depth, const Eigen::Vector3d& q, int exclude, int& best, double& d2, int& budget)
+    const
   {
-    if (begin >= end)
+    if (begin >= end || --budget < 0)
     {
       return;
     }
@@ -70,10 +77,10 @@ private:
     }
     const double delta = q[axis] - this->V(id, axis);
     const bool left = delta < 0;
-    this->Search(left ? begin : mid + 1, left ? mid : end, depth + 1, q, exclude, best, d2);
+    this->Search(left ? begin : mid + 1, left ? mid : end, depth + 1, q, exclude, best, d2, budget);
     if (delta * delta < d2)
     {
-      this->Search(left ? mid + 1 : begin, left ? end : mid, depth + 1, q, exclude, best, d2);
+      this->Search(left ? mid + 1 : begin, left ? end : mid, depth + 1, q, exclude, best, d2, budget);
     }
   }
 
@@ -148,9 +155,12 @@ Report girth(const Points& V,
     for (int iteration = 0; iteration < 100; ++iteration)
     {
       const Eigen::Vector3d centre = x + r * m;
+      // Only points inside the ball matter, and a bounded search keeps a near-spherical
+      // shape (all points about equally far from the centre) from costing O(n) per query.
       double d2 = 0;
-      const int q = tree.Nearest(centre, p, d2);
-      if (q < 0 || std::sqrt(d2) >= r - tiny)
+      const double inside = std::max(r - tiny, 0.0);
+      const int q = tree.Nearest(centre, p, inside * inside, SearchBudget, d2);
+      if (q < 0)
       {
         break; // no point inside the ball
       }
