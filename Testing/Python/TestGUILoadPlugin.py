@@ -14,6 +14,18 @@ d.AnchorRotations = [0, 0, 1, 0, 0, 0, 1, 45]
 d.PinnedAnchors = [0]
 a = s.AnisotropicDeform(Input=mesh, Selection=s.IDSelectionSource(IDs=[0, 3, 0, 50], FieldType='CELL'))
 learn = s.LearnStiffness(Input=mesh, Poses=[mesh])
+paint = s.PaintStiffness(Input=mesh, Value=5.0)
+paint.UpdatePipeline()
+# The Filters menu is built from each proxy's ShowInMenu hint (pqProxyGroupMenuManager).
+from paraview import servermanager as sm
+categories = {}
+for name in ("MaterialDeform", "AnisotropicDeform", "LearnStiffness", "PaintStiffness"):
+    hints = sm.ProxyManager().GetPrototypeProxy("filters", name).GetHints()
+    menu = hints.FindNestedElementByName("ShowInMenu") if hints else None
+    categories[name] = menu.GetAttribute("category") if menu else None
+print("menu categories:", categories)
+menu_ok = all(c == "Material Deformation" for c in categories.values())
+paint_ok = paint.CellData.GetArray("Stiffness") is not None
 s.Show(d)
 s.Render()
 n = d.GetDataInformation().GetNumberOfPoints()
@@ -36,5 +48,5 @@ info = learned.GetDataInformation().DataInformation
 has = learned.CellData.GetArray("BendingStiffness") is not None
 series_ok = series.GetXMLName() == "OBJSeriesReader" and steps == 3 and has and info.GetNumberOfCells() == 2
 print("OBJ series:", series.GetXMLName(), steps, "steps; learned BendingStiffness:", has)
-ok = ok and series_ok
+ok = ok and series_ok and menu_ok and paint_ok
 print("GUI-PLUGIN-" + ("OK" if ok else "FAILED"), n)
