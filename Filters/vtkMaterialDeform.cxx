@@ -8,6 +8,7 @@
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkLogger.h"
+#include "vtkMath.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -520,6 +521,43 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
       transforms[a].translation = Eigen::Map<const Eigen::Vector3d>(&this->Translations[3 * a]);
     }
   }
+  if (this->ActiveAnchor >= k)
+  {
+    vtkErrorMacro("ActiveAnchor " << this->ActiveAnchor << " does not exist (there are " << k << " anchors, 0 to "
+                                  << k - 1 << ").");
+    return false;
+  }
+  if (this->ActiveAnchor >= 0)
+  {
+    // The box's orientation: R = Rz Rx Ry (vtkTransform RotateZ, RotateX, RotateY).
+    const double* e = this->ActiveAnchorRotation;
+    const double* sc = this->ActiveAnchorScale;
+    if (!(std::isfinite(e[0]) && std::isfinite(e[1]) && std::isfinite(e[2])) ||
+        !(sc[0] > 0 && sc[1] > 0 && sc[2] > 0 && std::isfinite(sc[0] * sc[1] * sc[2])))
+    {
+      vtkErrorMacro("ActiveAnchorRotation must be finite and ActiveAnchorScale > 0 (rotation "
+                    << e[0] << " " << e[1] << " " << e[2] << ", scale " << sc[0] << " " << sc[1] << " " << sc[2]
+                    << ").");
+      return false;
+    }
+    const double toRadians = vtkMath::Pi() / 180.0;
+    const Eigen::AngleAxisd R(Eigen::AngleAxisd(e[2] * toRadians, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(e[0] * toRadians, Eigen::Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(e[1] * toRadians, Eigen::Vector3d::UnitY()));
+    mdcore::AnchorTransform& t = transforms[this->ActiveAnchor];
+    t.axis = R.axis();
+    t.angleDegrees = R.angle() / toRadians;
+    t.scale = std::cbrt(sc[0] * sc[1] * sc[2]);
+    t.translation = Eigen::Map<const Eigen::Vector3d>(this->ActiveAnchorPosition);
+  }
+  this->EffectiveRotations.clear();
+  this->EffectiveScales.clear();
+  for (const mdcore::AnchorTransform& t : transforms)
+  {
+    this->EffectiveRotations.insert(
+      this->EffectiveRotations.end(), { t.axis[0], t.axis[1], t.axis[2], t.angleDegrees });
+    this->EffectiveScales.push_back(t.scale);
+  }
   mdcore::Points deformed;
   double axes[9];
   if (!this->ComputeAxes(input, axes))
@@ -636,6 +674,13 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   printList("PinnedAnchors", this->Pinned);
   os << indent << "AnchorIdArray: " << (this->AnchorIdArray ? this->AnchorIdArray : "(none)") << "\n";
   os << indent << "OutputWeights: " << this->OutputWeights << "\n";
+  os << indent << "ActiveAnchor: " << this->ActiveAnchor << "\n";
+  os << indent << "ActiveAnchorRotation: " << this->ActiveAnchorRotation[0] << " " << this->ActiveAnchorRotation[1]
+     << " " << this->ActiveAnchorRotation[2] << "\n";
+  os << indent << "ActiveAnchorScale: " << this->ActiveAnchorScale[0] << " " << this->ActiveAnchorScale[1] << " "
+     << this->ActiveAnchorScale[2] << "\n";
+  os << indent << "ActiveAnchorPosition: " << this->ActiveAnchorPosition[0] << " " << this->ActiveAnchorPosition[1]
+     << " " << this->ActiveAnchorPosition[2] << "\n";
   os << indent << "FactorizationCount: " << this->GetFactorizationCount() << "\n";
   os << indent << "NumberOfAnchors: " << this->GetNumberOfAnchors() << "\n";
 }

@@ -126,6 +126,43 @@ public:
   vtkBooleanMacro(OutputWeights, bool);
   ///@}
 
+  ///@{
+  /**
+   * Editing one anchor with the mouse (ParaView's InteractiveBox widget). With ActiveAnchor
+   * >= 0 (default -1: off), that anchor's transform comes from the box instead of the
+   * AnchorRotations/AnchorScales/AnchorTranslations tables:
+   * - ActiveAnchorRotation: the box's orientation, Euler angles in degrees applied as in
+   *   vtkTransform RotateZ, RotateX, RotateY (R = Rz Rx Ry, ParaView's box convention);
+   * - ActiveAnchorScale: the box's scale; the anchor's uniform scale is its geometric mean
+   *   (sx sy sz)^(1/3) (anchors scale uniformly);
+   * - ActiveAnchorPosition: the box's translation, used as the anchor's translation when it
+   *   is pinned.
+   * An update, not a re-preparation. GetEffectiveAnchorRotations/Scales report the table
+   * actually used. An ActiveAnchor beyond the anchors is an error.
+   */
+  vtkSetMacro(ActiveAnchor, int);
+  vtkGetMacro(ActiveAnchor, int);
+  vtkSetVector3Macro(ActiveAnchorRotation, double);
+  vtkGetVector3Macro(ActiveAnchorRotation, double);
+  vtkSetVector3Macro(ActiveAnchorScale, double);
+  vtkGetVector3Macro(ActiveAnchorScale, double);
+  vtkSetVector3Macro(ActiveAnchorPosition, double);
+  vtkGetVector3Macro(ActiveAnchorPosition, double);
+  ///@}
+
+  /**
+   * The transforms used by the last execution, per anchor: axis x y z and angle in degrees
+   * (4 values), uniform scale (1 value). They are the tables' entries with the active
+   * anchor's replaced by the box's (and, for a drag, the solved rotation).
+   */
+  const std::vector<double>& GetEffectiveAnchorRotations() const { return this->EffectiveRotations; }
+  const std::vector<double>& GetEffectiveAnchorScales() const { return this->EffectiveScales; }
+  /// Element access for wrapping (ParaView information properties).
+  int GetNumberOfEffectiveAnchorRotations() const { return static_cast<int>(this->EffectiveRotations.size()); }
+  double GetEffectiveAnchorRotation(int i) const { return this->EffectiveRotations[i]; }
+  int GetNumberOfEffectiveAnchorScales() const { return static_cast<int>(this->EffectiveScales.size()); }
+  double GetEffectiveAnchorScale(int i) const { return this->EffectiveScales[i]; }
+
   /**
    * Number of times the two systems were factored (cache misses), for tests.
    */
@@ -180,6 +217,12 @@ protected:
   std::vector<int> Pinned;
   char* AnchorIdArray = nullptr;
   bool OutputWeights = false;
+  int ActiveAnchor = -1;
+  double ActiveAnchorRotation[3] = { 0, 0, 0 };
+  double ActiveAnchorScale[3] = { 1, 1, 1 };
+  double ActiveAnchorPosition[3] = { 0, 0, 0 };
+  std::vector<double> EffectiveRotations; // 4 per anchor, of the last execution
+  std::vector<double> EffectiveScales;    // 1 per anchor
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -86,6 +86,32 @@
           c the mean of its rest points).
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ActiveAnchor" command="SetActiveAnchor" number_of_elements="1" default_values="-1">
+        <IntRangeDomain name="range" min="-1"/>
+        <Documentation>
+          The anchor edited with the box widget in the render view (-1: none). Its rotation, scale and
+          translation then come from the box (ActiveAnchorRotation/Scale/Position) instead of the
+          AnchorRotations/AnchorScales/AnchorTranslations tables: turn and scale the box in 3D and the mesh
+          follows (with auto-apply). An update, not a re-preparation.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ActiveAnchorPosition" command="SetActiveAnchorPosition" number_of_elements="3"
+          default_values="0 0 0" panel_visibility="advanced">
+        <Documentation>The box's translation: the active anchor's translation (used when it is pinned).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ActiveAnchorRotation" command="SetActiveAnchorRotation" number_of_elements="3"
+          default_values="0 0 0" panel_visibility="advanced">
+        <Documentation>
+          The box's orientation, Euler angles in degrees (applied as vtkTransform RotateZ, RotateX, RotateY):
+          the active anchor's rotation.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ActiveAnchorScale" command="SetActiveAnchorScale" number_of_elements="3"
+          default_values="1 1 1" panel_visibility="advanced">
+        <Documentation>
+          The box's scale: the active anchor's uniform scale is the geometric mean (sx sy sz)^(1/3).
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="PinnedAnchors" command="AddPinnedAnchor"
           clean_command="RemoveAllPinnedAnchors" repeat_command="1" number_of_elements_per_command="1"
           number_of_elements="0" default_values="none">
@@ -157,7 +183,14 @@
         <Property name="AnchorScales"/>
         <Property name="AnchorTranslations"/>
         <Property name="PinnedAnchors"/>
+        <Property name="ActiveAnchor"/>
         <Property name="AnchorIdArray"/>
+      </PropertyGroup>
+      <PropertyGroup label="Active anchor (box widget)" panel_widget="InteractiveBox">
+        <Property function="Position" name="ActiveAnchorPosition"/>
+        <Property function="Rotation" name="ActiveAnchorRotation"/>
+        <Property function="Scale" name="ActiveAnchorScale"/>
+        <Property function="Input" name="Input"/>
       </PropertyGroup>
       <PropertyGroup label="Stiffness">
         <Property name="ShearStiffness"/>

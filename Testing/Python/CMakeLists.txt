@@ -8,6 +8,7 @@ set(python_tests
   TestAnisotropicDeform
   TestRegionOfInterest
   TestTraceAndState
+  TestActiveAnchor
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
