@@ -1,6 +1,7 @@
 # The VTK-free numerical core: plain C++17 + Eigen (+ CHOLMOD when asked for).
 add_library(MaterialDeformCore STATIC
   BlendWeights.cxx
+  DragSolver.cxx
   DualGraph.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx

@@ -128,6 +128,7 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
 {
   Report report;
   this->IsPrepared = false;
+  this->PreparationId = 0;
   this->Problem = std::move(problem);
   const DeformProblem& P = this->Problem;
   const int n = static_cast<int>(P.rest.rows());
@@ -375,6 +376,8 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     return report;
   }
   ++this->Stats.factorizations;
+  static std::atomic<std::uint64_t> lastPreparation{ 0 };
+  this->PreparationId = ++lastPreparation;
   this->IsPrepared = true;
   return report;
 }

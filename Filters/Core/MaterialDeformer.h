@@ -6,6 +6,8 @@
 #include "BlendWeights.h"
 #include "Transforms.h"
 
+#include <cstdint>
+
 namespace mdcore
 {
 /// Everything a factorization depends on (DESIGN.md section 4).
@@ -66,6 +68,10 @@ public:
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity()) const;
 
   bool prepared() const { return this->IsPrepared; }
+  /// Process-wide unique id of the current successful preparation (0 when unprepared), so a
+  /// cache of data derived from the problem (e.g. DragSolver's rest data) can tell whether it
+  /// is stale even when another deformer reuses this one's address.
+  std::uint64_t preparation() const { return this->PreparationId; }
   const DeformProblem& problem() const { return this->Problem; }
   /// #F by k weights; with anisotropic bending the mean of the three axes' weights.
   const Weights& weights() const { return this->W; }
@@ -95,6 +101,7 @@ private:
 
   DeformProblem Problem;
   bool IsPrepared = false;
+  std::uint64_t PreparationId = 0;
   DeformerStatistics Stats;
   Weights W;
   std::vector<Weights> AxisW; ///< anisotropic bending: the three axes' weights
