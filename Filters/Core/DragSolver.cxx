@@ -569,8 +569,11 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   result.searchEvaluations = evaluations;
   Eigen::Vector3d rotation = bestTheta * axis;
 
-  // ---- Free: Levenberg–Marquardt on the full rotation vector from the 1-D result; only
-  // decreases are accepted, so it never ends worse than the 1-D search.
+  // ---- Free: a damped quasi-Newton search on the full rotation vector r from the 1-D result.
+  // The model Hessian starts as Gauss–Newton's JᵀJ (the functionals are sums of squares) and
+  // is corrected by BFGS updates from the gradients Jᵀ res, since the residuals are not small
+  // (J by forward differences, 3 evaluations per iteration). Only decreases are accepted, so
+  // it never ends worse than the 1-D search.
   if (options.axisMode == RotationAxisMode::Free && options.maxFreeEvaluations > 0)
   {
     const Eigen::Index size = this->residual_size(need);
@@ -584,36 +587,49 @@ Report DragSolver::solve(MaterialDeformer& deformer,
       const double length = r.norm();
       return evaluate(length > 0.0 ? Eigen::Vector3d(r / length) : axis, length, residual.data());
     };
-    Eigen::Vector3d x = rotation;
+    Eigen::Vector3d x = rotation, gradient = Eigen::Vector3d::Zero(), step = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     double energy = bestEnergy, lambda = 1e-3;
     constexpr double h = 1e-6;
-    bool converged = false;
-    while (!converged && evaluations + 4 <= budget)
+    for (int iteration = 0; evaluations + 4 <= budget; ++iteration)
     {
       for (int j = 0; j < 3; ++j)
       {
         evaluateVector(x + h * Eigen::Vector3d::Unit(j), this->TrialResidual);
         this->Jacobian.col(j) = (this->TrialResidual - this->Residual) / h;
       }
-      const Eigen::Matrix3d A = this->Jacobian.transpose() * this->Jacobian;
-      const Eigen::Vector3d g = this->Jacobian.transpose() * this->Residual;
-      bool accepted = false;
-      while (!accepted && evaluations < budget && lambda < 1e12)
+      const Eigen::Vector3d g = this->Jacobian.transpose() * this->Residual; // half the gradient of E
+      if (iteration == 0)
       {
-        Eigen::Matrix3d damped = A;
-        damped.diagonal() += lambda * A.diagonal() + Eigen::Vector3d::Constant(1e-15 * A.trace());
-        const Eigen::Vector3d delta = -damped.ldlt().solve(g);
-        if (!delta.allFinite() || delta.norm() < 0.01 * options.tolerance)
+        H = this->Jacobian.transpose() * this->Jacobian;
+      }
+      else
+      {
+        const Eigen::Vector3d y = g - gradient, Hs = H * step;
+        const double ys = y.dot(step), sHs = step.dot(Hs);
+        if (ys > 1e-12 * std::sqrt(y.squaredNorm() * step.squaredNorm()) && sHs > 0.0)
+        {
+          H += y * y.transpose() / ys - Hs * Hs.transpose() / sHs;
+        }
+      }
+      gradient = g;
+      bool accepted = false, converged = false;
+      while (!accepted && !converged && evaluations < budget && lambda < 1e12)
+      {
+        Eigen::Matrix3d damped = H;
+        damped.diagonal() += lambda * H.diagonal() + Eigen::Vector3d::Constant(1e-15 * H.trace());
+        step = -damped.ldlt().solve(g);
+        if (!step.allFinite() || step.norm() < 0.01 * options.tolerance)
         {
           converged = true;
           break;
         }
-        const double e = evaluateVector(x + delta, this->TrialResidual);
+        const double e = evaluateVector(x + step, this->TrialResidual);
         if (e < energy)
         {
           accepted = true;
-          converged = energy - e <= 1e-12 * energy || delta.norm() < options.tolerance;
-          x += delta;
+          converged = energy - e <= 1e-10 * energy || step.norm() < options.tolerance;
+          x += step;
           energy = e;
           std::swap(this->Residual, this->TrialResidual);
           std::swap(this->Current, this->Best);
@@ -624,7 +640,10 @@ Report DragSolver::solve(MaterialDeformer& deformer,
           lambda *= 10.0;
         }
       }
-      converged = converged || !accepted;
+      if (converged || !accepted)
+      {
+        break;
+      }
     }
     if (energy < bestEnergy)
     {

@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 add_executable(CoreTests
   TestBlendWeights.cxx
+  TestDragSolver.cxx
   TestDualGraph.cxx
   TestErrors.cxx
   TestLearnStiffness.cxx
