@@ -276,6 +276,10 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
 }
 Eigen::Vector4d DragSolver::terms(const MaterialDeformer& deformer, const Points& X)
 {
+  if (!deformer.prepared() || X.rows() != deformer.problem().rest.rows())
+  {
+    return Eigen::Vector4d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   if (this->Preparation == 0 || this->Preparation != deformer.preparation())
   {
     this->precompute(deformer);

@@ -106,7 +106,8 @@ public:
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
 
   /// The four unweighted terms (DragTerm order) of deformed points X (#V by 3) of the
-  /// deformer's mesh against its rest mesh. For tests and display; deformer prepared.
+  /// deformer's mesh against its rest mesh. For tests and display; all NaN if the deformer is not
+  /// prepared or X has the wrong size.
   Eigen::Vector4d terms(const MaterialDeformer& deformer, const Points& X);
 
   /// The Auto axis rule alone: n for drag anchor d and target g (unit), or false if

@@ -562,3 +562,64 @@ TEST(DragSolver, DragAnchorFollowsTheTargetAtItsScale)
   }
   EXPECT_LT(worst, 1e-12);
 }
+
+// The functionals sum over the region of interest only and skip degenerate faces.
+TEST(DragSolver, RegionOfInterestAndDegenerateFaces)
+{
+  Bar bar;
+  DeformProblem p = bar.deformer.problem();
+  p.region.assign(p.faces.rows(), 0);
+  for (Eigen::Index f = 0; f < p.faces.rows(); ++f)
+  {
+    bool inside = true;
+    for (int c = 0; c < 3; ++c)
+    {
+      inside = inside && p.rest(p.faces(f, c), 0) >= 4.0;
+    }
+    p.region[f] = inside ? 1 : 0;
+  }
+  MaterialDeformer roi;
+  ASSERT_TRUE(roi.prepare(p).ok);
+  DragSolver solver;
+  // Moving only points outside the region changes no term.
+  Points X = p.rest;
+  for (Eigen::Index q = 0; q < X.rows(); ++q)
+  {
+    if (X(q, 0) < 4.0)
+    {
+      X.row(q) += Eigen::RowVector3d(0.3, -0.2, 0.7);
+    }
+  }
+  EXPECT_EQ(solver.terms(roi, X), Eigen::Vector4d::Zero());
+  const Drag d = run(roi, options_for(bar.tip() + Eigen::Vector3d(-1, 2, 0), DragShape));
+  double outside = 0.0;
+  for (Eigen::Index q = 0; q < X.rows(); ++q)
+  {
+    outside = std::max(outside, p.rest(q, 0) <= 4.0 ? (d.result.positions.row(q) - p.rest.row(q)).norm() : 0.0);
+  }
+  EXPECT_EQ(outside, 0.0);
+  std::printf("region x >= 4: theta_z %.3f deg (Shape), %d evaluations\n", d.zDegrees, d.result.evaluations);
+  EXPECT_GT(d.zDegrees, 0.0);
+
+  // A zero-area face (two equal corners) is left out of every functional: finite energies and
+  // positions for all four.
+  DeformProblem q = bar.deformer.problem();
+  const Eigen::Index m = q.faces.rows();
+  q.faces.conservativeResize(m + 1, 3);
+  q.faces.row(m) = Eigen::RowVector3i(q.faces(0, 0), q.faces(0, 1), q.faces(0, 1));
+  q.duals = dual_edges(q.faces, static_cast<int>(q.rest.rows()));
+  q.shear.conservativeResize(m + 1);
+  q.shear[m] = 1.0;
+  q.bending = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(q.duals.size()));
+  q.anchorOfFace.conservativeResize(m + 1);
+  q.anchorOfFace[m] = -1;
+  MaterialDeformer withDegenerate;
+  ASSERT_TRUE(withDegenerate.prepare(q).ok);
+  ASSERT_EQ(withDegenerate.statistics().degenerateFaces, 1);
+  for (int t = 0; t < 4; ++t)
+  {
+    const Drag a = run(withDegenerate, options_for(bar.arc(20), t));
+    EXPECT_TRUE(std::isfinite(a.result.energy)) << drag_term_name(t);
+    EXPECT_TRUE(a.result.positions.allFinite()) << drag_term_name(t);
+  }
+}
