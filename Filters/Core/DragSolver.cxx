@@ -378,12 +378,13 @@ Report DragSolver::solve(MaterialDeformer& deformer,
     }
   }
   Eigen::Vector3d axis;
-  const auto fixedAxis = [&]() -> bool
+  const auto fixedAxis = [&](const char* why) -> bool
   {
     const double n = options.fixedAxis.norm();
     if (!(std::isfinite(n) && n > 0.0))
     {
-      report.fail(cat("fixed rotation axis ", vec(options.fixedAxis), " is zero or not finite: give a non-zero axis"));
+      report.fail(
+        cat(why, "fixed rotation axis ", vec(options.fixedAxis), " is zero or not finite: give a non-zero axis"));
       return false;
     }
     axis = options.fixedAxis / n;
@@ -391,14 +392,14 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   };
   if (options.axisMode == RotationAxisMode::Fixed)
   {
-    if (!fixedAxis())
+    if (!fixedAxis(""))
     {
       return report;
     }
   }
   else if (!auto_axis(deformer, transforms, d, options.target, axis))
   {
-    if (!fixedAxis())
+    if (!fixedAxis("the drag is collinear (no automatic rotation axis) and the "))
     {
       return report;
     }

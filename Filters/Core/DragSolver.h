@@ -35,7 +35,7 @@ enum class RotationAxisMode
 {
   Auto,  ///< n = (p − c) × (g − c) (section 5); the fixed axis, with a warning, if collinear
   Fixed, ///< fixedAxis
-  Free   ///< the full rotation vector (3 DOF), Levenberg–Marquardt started from Auto's result
+  Free   ///< the full rotation vector (3 DOF): damped quasi-Newton from Auto's result, never worse
 };
 
 /// Index of each functional in DragOptions::functional and DragResult::terms.
