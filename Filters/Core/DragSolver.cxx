@@ -262,8 +262,11 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
       const DualEdge& de = duals[this->AngleEdge[i]];
       const Eigen::Vector3d edge = (X.row(de.point[1]) - X.row(de.point[0])).transpose();
       const double alpha = dihedral(this->Normal[this->Slot[de.face[0]]], this->Normal[this->Slot[de.face[1]]], edge);
-      // A change of the angle, not of its representative: wrapped into [-pi, pi].
-      const double r = this->AngleBending[i] * std::remainder(this->RestAngle[i] - alpha, 2.0 * M_PI);
+      // A change of the angle, not of its representative: wrapped into [-pi, pi] (both angles
+      // are in [-pi, pi], so one turn at most).
+      double change = this->RestAngle[i] - alpha;
+      change += change > M_PI ? -2.0 * M_PI : change < -M_PI ? 2.0 * M_PI : 0.0;
+      const double r = this->AngleBending[i] * change;
       sum += r * r;
       if (residual)
       {

@@ -1,7 +1,9 @@
 // Positional (drag) constraints, DESIGN.md section 5: the user moves one pinned anchor's
 // centroid to a target and the solver picks the anchor's rotation that minimizes a functional
 // of the deformed mesh. Every evaluation is one blend + back-substitution on the deformer's
-// existing factorization (MaterialDeformer::deform); nothing is refactored.
+// existing factorization: MaterialDeformer::deform with the drag anchor's transform set to
+// s_d · R(n, θ) and translation g − c (deform is blend() fused into solve_positions(), without
+// the #F per-face log array); nothing is refactored.
 //
 //   MaterialDeformer deformer;      // problem.pinned[d] = 1 for the drag anchor d
 //   deformer.prepare(problem);
@@ -89,7 +91,7 @@ struct DragResult
 /// faces, rest areas, volume, inverse Sumner–Popović frames, dihedral angles) is computed
 /// once per preparation of the deformer (MaterialDeformer::preparation()) and reused by
 /// every later drag; the evaluation buffers are reused too. The result never depends on
-/// earlier calls.
+/// earlier calls. Not thread-safe: one DragSolver (and one deformer) per thread.
 class DragSolver
 {
 public:
