@@ -4,6 +4,7 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
@@ -202,6 +203,10 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   }
   addArray(key.anchorArray.empty() ? nullptr : input->GetCellData()->GetAbstractArray(key.anchorArray.c_str()));
   key.pinned = this->Pinned;
+  if (this->DragAnchor >= 0)
+  {
+    key.pinned.push_back(this->DragAnchor); // the drag anchor is pinned
+  }
   std::sort(key.pinned.begin(), key.pinned.end());
   key.pinned.erase(std::unique(key.pinned.begin(), key.pinned.end()), key.pinned.end());
 
@@ -406,6 +411,16 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   vtkLogF(TRACE, "%d anchors", k);
   // ---- pinned anchors
   problem.pinned.assign(k, 0);
+  if (this->DragAnchor >= k || this->DragAnchor < -1)
+  {
+    vtkErrorMacro("DragAnchor " << this->DragAnchor << " does not exist (there are " << k << " anchors, 0 to " << k - 1
+                                << "; -1 turns dragging off).");
+    return false;
+  }
+  if (this->DragAnchor >= 0)
+  {
+    problem.pinned[this->DragAnchor] = 1;
+  }
   for (int a : this->Pinned)
   {
     if (a < 0 || a >= k)
@@ -564,12 +579,73 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   {
     return false;
   }
-  mdcore::Report report =
-    I.deformer.deform(transforms, deformed, Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(axes));
-  if (!report.ok)
+  // The drag search on the prepared deformer (DESIGN.md section 5); false after an error.
+  const auto solveDrag = [&](const Eigen::Matrix3d& axes, mdcore::DragResult& result)
   {
-    vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
-    return false;
+    const int d = this->DragAnchor;
+    const Eigen::Vector3d centroid = I.deformer.anchorCentroids()[d];
+    std::copy_n(centroid.data(), 3, this->DragAnchorCentroid);
+    for (int c = 0; c < 4; ++c)
+    {
+      if (!(this->Functional[c] >= 0.0) || !std::isfinite(this->Functional[c]))
+      {
+        vtkErrorMacro("Functional: the weight of " << mdcore::drag_term_name(c) << " is " << this->Functional[c]
+                                                   << "; weights must be finite and >= 0.");
+        return false;
+      }
+    }
+    mdcore::DragOptions o;
+    o.dragAnchor = d;
+    o.target = Eigen::Map<const Eigen::Vector3d>(this->TargetPosition);
+    o.axisMode =
+      this->RotationAxisMode == AXIS_FIXED
+        ? mdcore::RotationAxisMode::Fixed
+        : (this->RotationAxisMode == AXIS_FREE ? mdcore::RotationAxisMode::Free : mdcore::RotationAxisMode::Auto);
+    o.fixedAxis = Eigen::Map<const Eigen::Vector3d>(this->RotationAxis);
+    o.functional = Eigen::Map<const Eigen::Vector4d>(this->Functional);
+    o.solver = this->AngleSolver == SOLVER_BRUTE_FORCE
+                 ? mdcore::AngleSolver::BruteForce
+                 : (this->AngleSolver == SOLVER_BINARY_SEARCH ? mdcore::AngleSolver::BinarySearch
+                                                              : mdcore::AngleSolver::Parabolic);
+    o.bruteForceSamples = this->BruteForceSamples;
+    o.angleMin = this->AngleRange[0];
+    o.angleMax = this->AngleRange[1];
+    o.coarseSamples = this->CoarseSamples;
+    const mdcore::Report report = I.drag.solve(I.deformer, transforms, o, result, axes);
+    for (const std::string& w : report.warnings)
+    {
+      vtkWarningMacro(<< "Drag: " << w);
+    }
+    if (!report.ok)
+    {
+      vtkErrorMacro(<< "Drag (DragAnchor " << d << "): " << report.error);
+      return false;
+    }
+    return true;
+  };
+  const Eigen::Matrix3d frame = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(axes);
+  mdcore::DragResult drag;
+  if (this->DragAnchor >= 0)
+  {
+    if (!solveDrag(frame, drag))
+    {
+      return false;
+    }
+    deformed = std::move(drag.positions);
+    transforms[this->DragAnchor] = drag.transform;
+    const double toDegrees = 180.0 / vtkMath::Pi();
+    std::copy_n(std::begin({ drag.axis[0], drag.axis[1], drag.axis[2], drag.angle * toDegrees }),
+      4,
+      this->EffectiveRotations.begin() + 4 * this->DragAnchor);
+  }
+  else
+  {
+    mdcore::Report report = I.deformer.deform(transforms, deformed, frame);
+    if (!report.ok)
+    {
+      vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
+      return false;
+    }
   }
   for (Eigen::Index p = 0; p < deformed.rows(); ++p)
   {
@@ -610,6 +686,22 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
     anchorId->SetValue(I.tris.cellOfTriangle[f], anchorOfFace[static_cast<Eigen::Index>(f)]);
   }
   output->GetCellData()->AddArray(anchorId);
+  if (this->DragAnchor >= 0)
+  {
+    vtkNew<vtkDoubleArray> angle;
+    angle->SetName("DragAngle");
+    angle->InsertNextValue(drag.angle);
+    vtkNew<vtkDoubleArray> axis;
+    axis->SetName("DragAxis");
+    axis->SetNumberOfComponents(3);
+    axis->InsertNextTuple(drag.axis.data());
+    vtkNew<vtkIntArray> evaluations;
+    evaluations->SetName("DragEvaluations");
+    evaluations->InsertNextValue(drag.evaluations);
+    output->GetFieldData()->AddArray(angle);
+    output->GetFieldData()->AddArray(axis);
+    output->GetFieldData()->AddArray(evaluations);
+  }
   if (this->OutputWeights)
   {
     vtkNew<vtkDoubleArray> weights;
@@ -675,6 +767,18 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AnchorIdArray: " << (this->AnchorIdArray ? this->AnchorIdArray : "(none)") << "\n";
   os << indent << "OutputWeights: " << this->OutputWeights << "\n";
   os << indent << "ActiveAnchor: " << this->ActiveAnchor << "\n";
+  os << indent << "DragAnchor: " << this->DragAnchor << "\n";
+  os << indent << "TargetPosition: " << this->TargetPosition[0] << " " << this->TargetPosition[1] << " "
+     << this->TargetPosition[2] << "\n";
+  os << indent << "RotationAxisMode: " << this->RotationAxisMode << "\n";
+  os << indent << "RotationAxis: " << this->RotationAxis[0] << " " << this->RotationAxis[1] << " "
+     << this->RotationAxis[2] << "\n";
+  os << indent << "Functional: " << this->Functional[0] << " " << this->Functional[1] << " " << this->Functional[2]
+     << " " << this->Functional[3] << "\n";
+  os << indent << "AngleSolver: " << this->AngleSolver << "\n";
+  os << indent << "BruteForceSamples: " << this->BruteForceSamples << "\n";
+  os << indent << "AngleRange: " << this->AngleRange[0] << " " << this->AngleRange[1] << "\n";
+  os << indent << "CoarseSamples: " << this->CoarseSamples << "\n";
   os << indent << "ActiveAnchorRotation: " << this->ActiveAnchorRotation[0] << " " << this->ActiveAnchorRotation[1]
      << " " << this->ActiveAnchorRotation[2] << "\n";
   os << indent << "ActiveAnchorScale: " << this->ActiveAnchorScale[0] << " " << this->ActiveAnchorScale[1] << " "

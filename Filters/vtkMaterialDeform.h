@@ -150,6 +150,62 @@ public:
   vtkGetVector3Macro(ActiveAnchorPosition, double);
   ///@}
 
+  ///@{
+  /**
+   * Drag-and-drop (DESIGN.md section 5). DragAnchor (default -1: off) is moved so that its
+   * centroid reaches TargetPosition, and its rotation (its AnchorRotations entry is ignored)
+   * is the one that minimizes the Functional of the deformed mesh. The drag anchor is pinned
+   * automatically (so changing DragAnchor re-prepares; moving the target is an update: each
+   * evaluation of the search is a blend plus back-substitution).
+   * - RotationAxisMode: Auto (the normal of the plane through the first pinned anchor's
+   *   centroid (held position; without another pinned anchor, the mean of the points), the drag
+   *   anchor's centroid and the target; a warning and RotationAxis when they are collinear),
+   *   Fixed (RotationAxis), Free (the full rotation, searched from the Auto result; never
+   *   worse than Auto).
+   * - Functional: weights (>= 0, not all 0) of Area, Volume, Shape, Angle.
+   * - AngleSolver: BruteForce (BruteForceSamples over AngleRange, both ends), BinarySearch or
+   *   Parabolic (default; both first bracket on CoarseSamples samples over AngleRange).
+   * - AngleRange: radians, default [-pi, pi].
+   * Output field data "DragAngle" (radians, about "DragAxis") and "DragEvaluations".
+   */
+  vtkSetMacro(DragAnchor, int);
+  vtkGetMacro(DragAnchor, int);
+  vtkSetVector3Macro(TargetPosition, double);
+  vtkGetVector3Macro(TargetPosition, double);
+  enum RotationAxisModes
+  {
+    AXIS_AUTO = 0,
+    AXIS_FIXED = 1,
+    AXIS_FREE = 2
+  };
+  vtkSetClampMacro(RotationAxisMode, int, AXIS_AUTO, AXIS_FREE);
+  vtkGetMacro(RotationAxisMode, int);
+  vtkSetVector3Macro(RotationAxis, double);
+  vtkGetVector3Macro(RotationAxis, double);
+  vtkSetVector4Macro(Functional, double);
+  vtkGetVector4Macro(Functional, double);
+  enum AngleSolvers
+  {
+    SOLVER_BRUTE_FORCE = 0,
+    SOLVER_BINARY_SEARCH = 1,
+    SOLVER_PARABOLIC = 2
+  };
+  vtkSetClampMacro(AngleSolver, int, SOLVER_BRUTE_FORCE, SOLVER_PARABOLIC);
+  vtkGetMacro(AngleSolver, int);
+  vtkSetMacro(BruteForceSamples, int);
+  vtkGetMacro(BruteForceSamples, int);
+  vtkSetVector2Macro(AngleRange, double);
+  vtkGetVector2Macro(AngleRange, double);
+  vtkSetMacro(CoarseSamples, int);
+  vtkGetMacro(CoarseSamples, int);
+  ///@}
+
+  /**
+   * The drag anchor's rest centroid in the last execution (where the TargetPosition handle
+   * should start), or 0 0 0.
+   */
+  vtkGetVector3Macro(DragAnchorCentroid, double);
+
   /**
    * The transforms used by the last execution, per anchor: axis x y z and angle in degrees
    * (4 values), uniform scale (1 value). They are the tables' entries with the active
@@ -221,6 +277,16 @@ protected:
   double ActiveAnchorRotation[3] = { 0, 0, 0 };
   double ActiveAnchorScale[3] = { 1, 1, 1 };
   double ActiveAnchorPosition[3] = { 0, 0, 0 };
+  int DragAnchor = -1;
+  double TargetPosition[3] = { 0, 0, 0 };
+  int RotationAxisMode = AXIS_AUTO;
+  double RotationAxis[3] = { 0, 0, 1 };
+  double Functional[4] = { 1, 0, 0, 0 };
+  int AngleSolver = SOLVER_PARABOLIC;
+  int BruteForceSamples = 360;
+  double AngleRange[2] = { -3.141592653589793, 3.141592653589793 };
+  int CoarseSamples = 13;
+  double DragAnchorCentroid[3] = { 0, 0, 0 };
   std::vector<double> EffectiveRotations; // 4 per anchor, of the last execution
   std::vector<double> EffectiveScales;    // 1 per anchor
 

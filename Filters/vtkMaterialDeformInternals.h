@@ -5,6 +5,7 @@
 
 #include "vtkMaterialDeform.h"
 
+#include "DragSolver.h"
 #include "MaterialDeformer.h"
 #include "UnionFind.h"
 
@@ -120,6 +121,7 @@ struct vtkMaterialDeform::Internals
   Key key;
   bool valid = false;
   mdcore::MaterialDeformer deformer;
+  mdcore::DragSolver drag; ///< caches the functionals' rest data per preparation
   vtkMaterialDeformDetail::Triangulation tris;
   int numAnchors = 0;
   std::vector<std::string> prepareWarnings;

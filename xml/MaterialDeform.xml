@@ -86,6 +86,87 @@
           c the mean of its rest points).
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="DragAnchor" command="SetDragAnchor" number_of_elements="1" default_values="-1">
+        <IntRangeDomain name="range" min="-1"/>
+        <Documentation>
+          Drag and drop (-1: off): this anchor's centroid is moved to TargetPosition and its rotation is found
+          automatically, the one that best preserves the shape (Functional); its AnchorRotations entry is
+          ignored. The drag anchor is pinned automatically. Moving the target is an update: each evaluation of
+          the angle search is a blend plus back-substitution on the existing factorizations.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TargetPosition" command="SetTargetPosition" number_of_elements="3"
+          default_values="0 0 0">
+        <BoundsDomain name="range" mode="normal" default_mode="mid">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>
+          Where the drag anchor's centroid goes. In the render view it is the handle widget: drag it with the
+          mouse (or press P over the surface). DragAnchorCentroid gives the anchor's rest centroid, the
+          neutral position of the handle.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="RotationAxisMode" command="SetRotationAxisMode" number_of_elements="1"
+          default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Auto"/>
+          <Entry value="1" text="Fixed"/>
+          <Entry value="2" text="Free"/>
+        </EnumerationDomain>
+        <Documentation>
+          Auto: the normal of the plane through the first pinned anchor's centroid (without one, the mean of
+          the points), the drag anchor's centroid and the target (RotationAxis with a warning when they are
+          collinear). Fixed: RotationAxis (e.g. the view direction). Free: the full 3-D rotation, searched from
+          the Auto solution and never worse than it.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="RotationAxis" command="SetRotationAxis" number_of_elements="3"
+          default_values="0 0 1">
+        <Documentation>The rotation axis of Fixed mode and of Auto's collinear fallback; not zero.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Functional" command="SetFunctional" number_of_elements="4"
+          default_values="1 0 0 0">
+        <DoubleRangeDomain name="range" min="0 0 0 0"/>
+        <Documentation>
+          Weights (>= 0, not all 0) of the energies the drag rotation minimizes: Area (sum over faces of
+          (psi (A - A'))^2), Volume ((V - V')^2), Shape (sum of (psi |S - I|_F)^2, S the stretch of the face's
+          deformation gradient) and Angle (sum over dual edges of (phi (alpha - alpha'))^2, alpha the dihedral
+          angle). The terms have different units: mix them with weights scaled to the mesh.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="AngleSolver" command="SetAngleSolver" number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="BruteForce"/>
+          <Entry value="1" text="BinarySearch"/>
+          <Entry value="2" text="Parabolic"/>
+        </EnumerationDomain>
+        <Documentation>
+          How the drag angle is searched: BruteForce (BruteForceSamples angles over AngleRange), BinarySearch
+          (a coarse bracket, then bisection on the derivative's sign) or Parabolic (a coarse bracket, then
+          safeguarded parabola fitting; the fastest).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="BruteForceSamples" command="SetBruteForceSamples" number_of_elements="1"
+          default_values="360" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2"/>
+        <Documentation>Angles sampled by BruteForce over AngleRange, both ends included.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AngleRange" command="SetAngleRange" number_of_elements="2"
+          default_values="-3.141592653589793 3.141592653589793" panel_visibility="advanced">
+        <Documentation>The searched angles, radians (min &lt; max).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="CoarseSamples" command="SetCoarseSamples" number_of_elements="1"
+          default_values="13" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2"/>
+        <Documentation>Samples of the coarse bracket of BinarySearch and Parabolic over AngleRange.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="DragAnchorCentroid" command="GetDragAnchorCentroid" information_only="1"
+          number_of_elements="3" default_values="0 0 0">
+        <SimpleDoubleInformationHelper/>
+        <Documentation>The drag anchor's rest centroid in the last execution (read-only).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ActiveAnchor" command="SetActiveAnchor" number_of_elements="1" default_values="-1">
         <IntRangeDomain name="range" min="-1"/>
         <Documentation>
@@ -185,6 +266,23 @@
         <Property name="PinnedAnchors"/>
         <Property name="ActiveAnchor"/>
         <Property name="AnchorIdArray"/>
+      </PropertyGroup>
+      <PropertyGroup label="Drag">
+        <Property name="DragAnchor"/>
+        <Property name="RotationAxisMode"/>
+        <Property name="RotationAxis"/>
+        <Property name="Functional"/>
+      </PropertyGroup>
+      <PropertyGroup label="Drag target (handle widget)" panel_widget="InteractiveHandle">
+        <Property function="WorldPosition" name="TargetPosition"/>
+        <Property function="Input" name="Input"/>
+      </PropertyGroup>
+      <PropertyGroup label="Solver">
+        <Property name="AngleSolver"/>
+        <Property name="BruteForceSamples"/>
+        <Property name="AngleRange"/>
+        <Property name="CoarseSamples"/>
+        <Property name="RegionOfInterest"/>
       </PropertyGroup>
       <PropertyGroup label="Active anchor (box widget)" panel_widget="InteractiveBox">
         <Property function="Position" name="ActiveAnchorPosition"/>

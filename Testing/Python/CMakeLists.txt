@@ -9,6 +9,7 @@ set(python_tests
   TestRegionOfInterest
   TestTraceAndState
   TestActiveAnchor
+  TestDrag
   TestLearnStiffnessPython
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
