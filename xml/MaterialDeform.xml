@@ -276,6 +276,11 @@
       <PropertyGroup label="Drag target (handle widget)" panel_widget="InteractiveHandle">
         <Property function="WorldPosition" name="TargetPosition"/>
         <Property function="Input" name="Input"/>
+        <Hints>
+          <!-- the handle only while dragging -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="DragAnchor" value="-1"
+              inverse="1"/>
+        </Hints>
       </PropertyGroup>
       <PropertyGroup label="Solver">
         <Property name="AngleSolver"/>
@@ -289,6 +294,10 @@
         <Property function="Rotation" name="ActiveAnchorRotation"/>
         <Property function="Scale" name="ActiveAnchorScale"/>
         <Property function="Input" name="Input"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="ActiveAnchor" value="-1"
+              inverse="1"/>
+        </Hints>
       </PropertyGroup>
       <PropertyGroup label="Stiffness">
         <Property name="ShearStiffness"/>

@@ -46,4 +46,11 @@ if (PARAVIEW_EXECUTABLE)
             --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUILoadPlugin.py" --exit)
   set_tests_properties(MaterialDeform.GUI.LoadPlugin PROPERTIES TIMEOUT 300
     PASS_REGULAR_EXPRESSION "GUI-PLUGIN-OK" FAIL_REGULAR_EXPRESSION "GUI-PLUGIN-FAILED;Aborting;Traceback")
+  # Drag with the handle widget; the render view with the widget against a baseline image.
+  add_test(NAME MaterialDeform.GUI.Drag
+    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+            --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py" --exit)
+  set_tests_properties(MaterialDeform.GUI.Drag PROPERTIES TIMEOUT 300
+    ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
+    PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
 endif ()
