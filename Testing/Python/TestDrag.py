@@ -106,6 +106,14 @@ fixed = make(TargetPosition=target, RotationAxisMode=1, RotationAxis=[0, 0, 1])
 _, a_fixed, _ = run(fixed)
 check(abs(a_fixed - results["Parabolic"][0]) < 1e-6, "Fixed with the plane's normal = Auto on a planar pull")
 
+# AnisotropicDeform drags the same way (no axis fields: its result is MaterialDeform's).
+aniso = simple.AnisotropicDeform(Input=strip, Selection=sel, PinnedAnchors=[0], DragAnchor=1, TargetPosition=target)
+messages.watch(aniso)
+Xa, aa, _ = run(aniso)
+Xm, am, _ = run(make(TargetPosition=target))
+check(np.abs(Xa - Xm).max() <= 1e-9 * np.abs(Xm).max() and abs(aa - am) < 1e-12,
+      "AnisotropicDeform drags like MaterialDeform (equal fields)")
+
 # A new pinned set re-prepares once (drag anchor 0, nothing else pinned: {0} instead of {0, 1}).
 d.DragAnchor = 0
 d.PinnedAnchors = []
