@@ -64,7 +64,7 @@
           Also learn three per-axis bending fields BendingStiffnessX, BendingStiffnessY, BendingStiffnessZ
           (cell data, 3 components per face edge): each edge's raw bending split over the global X, Y and Z
           axes by the rotation vector of the relative rotation of its two faces (its squared unit-axis
-          components), scaled like the isotropic field.
+          components), each scaled by the isotropic rule applied to that axis alone (its own clamp and max).
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfPosesLearned" command="GetNumberOfPosesLearned" information_only="1"
@@ -72,6 +72,15 @@
         <SimpleIntInformationHelper/>
         <Documentation>How many poses the last execution learned from (0 after an error); read-only.</Documentation>
       </IntVectorProperty>
+      <PropertyGroup label="Poses">
+        <Property name="Poses"/>
+        <Property name="NumberOfPosesLearned"/>
+      </PropertyGroup>
+      <PropertyGroup label="Learning">
+        <Property name="Percentile"/>
+        <Property name="Epsilon"/>
+        <Property name="Anisotropic"/>
+      </PropertyGroup>
       <OutputPort name="Stiffness" index="0"/>
       <OutputPort name="Edges" index="1"/>
       <Hints>
