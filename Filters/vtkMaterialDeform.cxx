@@ -8,6 +8,7 @@
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkLogger.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -16,6 +17,7 @@
 #include "vtkSelection.h"
 
 #include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformParallel.h"
 
 #include "MaterialDeformer.h"
 #include "Stiffness.h"
@@ -28,13 +30,16 @@
 #include <tuple>
 
 vtkStandardNewMacro(vtkMaterialDeform);
+vtkCxxSetObjectMacro(vtkMaterialDeform, Controller, vtkMultiProcessController);
 
 using namespace vtkMaterialDeformDetail;
 
 vtkMaterialDeform::vtkMaterialDeform()
   : Internal(new Internals)
+  , Parallel(new vtkMaterialDeformParallel::DeformState)
 {
   this->SetNumberOfInputPorts(3);
+  this->SetController(vtkMultiProcessController::GetGlobalController());
   this->SetAnchorIdArray("AnchorId");
   this->SetInputArrayToProcess(ShearArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
   this->SetInputArrayToProcess(BendingArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
@@ -43,6 +48,7 @@ vtkMaterialDeform::vtkMaterialDeform()
 vtkMaterialDeform::~vtkMaterialDeform()
 {
   this->SetAnchorIdArray(nullptr);
+  this->SetController(nullptr);
 }
 
 int vtkMaterialDeform::FillInputPortInformation(int port, vtkInformation* info)
@@ -204,6 +210,27 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   std::sort(key.pinned.begin(), key.pinned.end());
   key.pinned.erase(std::unique(key.pinned.begin(), key.pinned.end()), key.pinned.end());
 
+  if (vtkMaterialDeformParallel::IsParallel(this->Controller))
+  {
+    // MPI: one global solve on rank 0 over every rank's piece; see vtkMaterialDeformParallel.h.
+    std::vector<vtkMaterialDeformParallel::ArrayChoice> arrays = key.arrayChoices;
+    if (!key.anchorArray.empty())
+    {
+      arrays.emplace_back(key.anchorArray, vtkDataObject::FIELD_ASSOCIATION_CELLS);
+    }
+    vtkMaterialDeformParallel::DeformSteps steps;
+    steps.prepare = [this](vtkPolyData* mesh, vtkSelection* s, vtkInformationVector** in)
+    { return this->Prepare(mesh, s, in); };
+    steps.deform = [this](vtkPolyData* mesh, vtkPolyData* out) { return this->Deform(mesh, out); };
+    steps.aborted = [this]() { return this->GetAbortOutput() != 0; };
+    const int result = this->Parallel->Execute(this, this->Controller, input, selection, region, arrays,
+      !I.valid || !(key == I.key), steps, output, I.valid, I.numAnchors);
+    if (I.valid)
+    {
+      I.key = key;
+    }
+    return result;
+  }
   if (!I.valid || !(key == I.key))
   {
     I.valid = false;

@@ -43,7 +43,12 @@
 #include "vtkMaterialDeformFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
 
+class vtkMultiProcessController;
 class vtkSelection;
+namespace vtkMaterialDeformParallel
+{
+class DeformState;
+}
 
 #include <memory> // for std::unique_ptr
 #include <vector> // for std::vector
@@ -136,6 +141,17 @@ public:
    */
   int GetNumberOfAnchors() const;
 
+  ///@{
+  /**
+   * The controller of a parallel run (pvbatch or pvserver under MPI); default: the global
+   * controller. With more than one process the solve is global: rank 0 gathers every rank's
+   * piece, prepares and solves the whole mesh, and each rank's output is its own piece with
+   * its deformed points (see vtkMaterialDeformParallel.h and the README).
+   */
+  void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkMaterialDeform();
   ~vtkMaterialDeform() override;
@@ -183,6 +199,8 @@ protected:
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
+  vtkMultiProcessController* Controller = nullptr;
+  std::unique_ptr<vtkMaterialDeformParallel::DeformState> Parallel; // MPI: the global mesh (rank 0)
 
 private:
   vtkMaterialDeform(const vtkMaterialDeform&) = delete;

@@ -1,0 +1,22 @@
+# MPI tests: each script runs under `mpiexec -np 2 pvbatch` and compares with the serial result
+# of the same script (run by a child pvpython, see ParallelTesting.py).
+find_program(PVBATCH_EXECUTABLE pvbatch)
+find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+if (NOT PVBATCH_EXECUTABLE OR NOT MPIEXEC_EXECUTABLE)
+  message(STATUS "MaterialDeform.MPI tests disabled (pvbatch or mpiexec not found)")
+  return ()
+endif ()
+set(MATERIALDEFORM_MPI_RANKS 2)
+set(mpi_tests
+  TestParallelMaterialDeform)
+foreach (name IN LISTS mpi_tests)
+  string(REPLACE "TestParallel" "" short "${name}")
+  add_test(NAME MaterialDeform.MPI.${short}
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np ${MATERIALDEFORM_MPI_RANKS}
+            "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py" "$<TARGET_FILE:MaterialDeformation>")
+  # A hang (a rank stuck in a collective) fails by the timeout.
+  set_tests_properties(MaterialDeform.MPI.${short} PROPERTIES TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
+    ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary")
+endforeach ()
