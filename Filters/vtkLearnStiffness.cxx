@@ -9,6 +9,8 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkLogger.h"
+#include "vtkMaterialDeformParallel.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -29,6 +31,7 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkLearnStiffness);
+vtkCxxSetObjectMacro(vtkLearnStiffness, Controller, vtkMultiProcessController);
 
 using SDDP = vtkStreamingDemandDrivenPipeline;
 
@@ -168,6 +171,8 @@ struct vtkLearnStiffness::Internals
   mdcore::StiffnessLearner learner;
   mdcore::Faces faces;
   vtkIdType cellOffset = 0;
+  vtkMaterialDeformParallel::LearnState parallel; // MPI: the gathered reference (rank 0)
+  bool serialPass = false;                         // MPI: rank 0 runs the serial pass on it
 };
 
 vtkLearnStiffness::vtkLearnStiffness()
@@ -175,9 +180,13 @@ vtkLearnStiffness::vtkLearnStiffness()
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(2);
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
-vtkLearnStiffness::~vtkLearnStiffness() = default;
+vtkLearnStiffness::~vtkLearnStiffness()
+{
+  this->SetController(nullptr);
+}
 
 int vtkLearnStiffness::FillInputPortInformation(int port, vtkInformation* info)
 {
@@ -278,9 +287,10 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
       }
     }
   }
-  // Parallel runs: the learned fields are global (percentile, max), so every rank asks for the
-  // whole input; rank 0 learns (RequestData).
-  for (int port = 0; port < 2; ++port)
+  // The learned fields are global (percentile, max). With a parallel controller every rank keeps
+  // its own piece and rank 0 learns on the gathered mesh (RequestData). Without one, a request
+  // for a piece still gets the whole input (rank 0 of a piece request learns).
+  for (int port = 0; port < 2 && !vtkMaterialDeformParallel::IsParallel(this->Controller); ++port)
   {
     for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
     {
@@ -310,6 +320,20 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   vtkInformationVector* outputVector)
 {
   Internals& I = *this->Internal;
+  if (vtkMaterialDeformParallel::IsParallel(this->Controller) && !I.serialPass)
+  {
+    // MPI: gather the pieces, learn on rank 0 (this function, serially), scatter the fields.
+    this->PassRequested = false;
+    const auto serial = [this, &I](vtkInformation* r, vtkInformationVector** in, vtkInformationVector* out)
+    {
+      I.serialPass = true;
+      const int result = this->RequestData(r, in, out);
+      I.serialPass = false;
+      return result;
+    };
+    return I.parallel.Execute(this, this->Controller, request, inputVector, outputVector, serial,
+      { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
+  }
   vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* edges = vtkPolyData::GetData(outputVector, 1);

@@ -33,8 +33,12 @@
  * point, a time step that does not load; each message names the pose ("pose 2", or "time 0.5
  * (step 3 of 9)") and the first offending point or cell.
  *
- * Parallel (pvbatch/pvserver under MPI): every rank requests the whole input (piece 0 of 1),
- * visits the same steps, and rank 0 learns and holds both outputs; the others are empty.
+ * Parallel (pvbatch/pvserver under MPI, more than one process in the Controller): every rank
+ * keeps its own piece of the reference and of the poses (they must be split the same way, e.g.
+ * one reader of .pvtp pieces per input); rank 0 gathers them (points merged by global id), learns
+ * on the whole mesh, and sends each rank the fields of its own cells and points: each rank's
+ * output port 0 is its reference piece with the learned arrays, port 1 the edges of its own
+ * triangles (an edge on two ranks' pieces is on both). See vtkMaterialDeformParallel.h.
  *
  * @warning The reference and the poses must come from different pipeline outputs in temporal
  * mode (one output cannot hold two times at once). Changing Percentile, Epsilon or Anisotropic
@@ -49,6 +53,8 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
+
+class vtkMultiProcessController;
 
 class VTKMATERIALDEFORMFILTERS_EXPORT vtkLearnStiffness : public vtkPolyDataAlgorithm
 {
@@ -98,6 +104,14 @@ public:
    */
   int GetNumberOfPosesLearned() const { return this->NumberOfPosesLearned; }
 
+  ///@{
+  /**
+   * The controller of a parallel run; default: the global controller.
+   */
+  void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkLearnStiffness();
   ~vtkLearnStiffness() override;
@@ -122,6 +136,8 @@ protected:
   bool InSequence = false;    // temporal mode: CONTINUE_EXECUTING was returned
   bool PassRequested = false; // RequestUpdateExtent ran, RequestData not yet
   double RequestedTime = 0.0; // the time step of that request
+
+  vtkMultiProcessController* Controller = nullptr;
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

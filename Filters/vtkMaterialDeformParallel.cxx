@@ -856,4 +856,325 @@ int DeformState::Execute(vtkObject* self,
   }
   return 1;
 }
+
+namespace
+{
+/// Temporal mode: exactly one pose connection whose source has time steps (as the filter).
+int TimeSteps(vtkInformationVector* poses)
+{
+  if (poses->GetNumberOfInformationObjects() != 1)
+  {
+    return 0;
+  }
+  vtkInformation* info = poses->GetInformationObject(0);
+  return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
+}
+
+/// This rank's check of a pose piece against its reference piece (the pieces must be split
+/// the same way: same local points and triangles). Empty string if it fits.
+std::string CheckPosePiece(vtkPolyData* reference, vtkPolyData* pose)
+{
+  const vtkIdType np = reference ? reference->GetNumberOfPoints() : 0;
+  const vtkIdType poseNp = pose ? pose->GetNumberOfPoints() : 0;
+  std::ostringstream s;
+  if (poseNp != np)
+  {
+    s << "has " << poseNp << " points on this rank, the reference's piece " << np
+      << ": in parallel the reference and the poses must be split into the same pieces (same points and "
+         "triangles on each rank, e.g. the same reader of .pvtp pieces).";
+    return s.str();
+  }
+  if (np == 0)
+  {
+    return std::string();
+  }
+  vtkCellArray* a = reference->GetPolys();
+  vtkCellArray* b = pose->GetPolys();
+  if (a->GetNumberOfCells() != b->GetNumberOfCells() ||
+    a->GetNumberOfConnectivityIds() != b->GetNumberOfConnectivityIds())
+  {
+    s << "has " << b->GetNumberOfCells() << " polygons on this rank, the reference's piece "
+      << a->GetNumberOfCells() << ": poses need the reference's points and triangles, split the same way.";
+    return s.str();
+  }
+  vtkNew<vtkIdList> ia, ib;
+  for (vtkIdType c = 0; c < a->GetNumberOfCells(); ++c)
+  {
+    a->GetCellAtId(c, ia);
+    b->GetCellAtId(c, ib);
+    bool same = ia->GetNumberOfIds() == ib->GetNumberOfIds();
+    for (vtkIdType k = 0; same && k < ia->GetNumberOfIds(); ++k)
+    {
+      same = ia->GetId(k) == ib->GetId(k);
+    }
+    if (!same)
+    {
+      s << "differs from the reference in local polygon " << c
+        << " of this rank's piece: poses need the reference's triangles, split the same way.";
+      return s.str();
+    }
+  }
+  return std::string();
+}
+
+/// Port 1 on one rank: the edges of its own triangles, each once (sorted by local point pair);
+/// a value is the mean of the per-face-edge values of the rank's faces on that edge (equal to
+/// the serial mean of the edge's dual edges when all its faces are on the rank, always on a
+/// manifold or boundary edge).
+void LocalEdges(vtkPolyData* output, vtkPolyData* edges)
+{
+  std::vector<vtkDataArray*> fields;
+  for (const char* name : { "BendingStiffness", "BendingStiffnessX", "BendingStiffnessY", "BendingStiffnessZ" })
+  {
+    vtkDataArray* a = output->GetCellData()->GetArray(name);
+    if (a && a->GetNumberOfComponents() == 3)
+    {
+      fields.push_back(a);
+    }
+  }
+  const vtkIdType offset = output->GetNumberOfVerts() + output->GetNumberOfLines();
+  std::map<std::pair<vtkIdType, vtkIdType>, std::pair<std::vector<double>, int>> sums;
+  vtkCellArray* polys = output->GetPolys();
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
+  {
+    polys->GetCellAtId(c, ids);
+    if (ids->GetNumberOfIds() != 3)
+    {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const vtkIdType a = ids->GetId(k), b = ids->GetId((k + 1) % 3);
+      auto& entry = sums[{ std::min(a, b), std::max(a, b) }];
+      entry.first.resize(fields.size(), 0.0);
+      for (size_t f = 0; f < fields.size(); ++f)
+      {
+        entry.first[f] += fields[f]->GetComponent(offset + c, k);
+      }
+      ++entry.second;
+    }
+  }
+  vtkNew<vtkCellArray> lines;
+  std::vector<vtkSmartPointer<vtkDoubleArray>> values;
+  for (vtkDataArray* f : fields)
+  {
+    auto v = vtkSmartPointer<vtkDoubleArray>::New();
+    v->SetName(f->GetName());
+    v->SetNumberOfTuples(static_cast<vtkIdType>(sums.size()));
+    values.push_back(v);
+  }
+  vtkIdType e = 0;
+  for (const auto& entry : sums)
+  {
+    const vtkIdType pts[2] = { entry.first.first, entry.first.second };
+    lines->InsertNextCell(2, pts);
+    for (size_t f = 0; f < fields.size(); ++f)
+    {
+      values[f]->SetValue(e, entry.second.first[f] / entry.second.second);
+    }
+    ++e;
+  }
+  edges->SetPoints(output->GetPoints());
+  edges->SetLines(lines);
+  for (auto& v : values)
+  {
+    edges->GetCellData()->AddArray(v);
+  }
+  if (vtkDataArray* pointBending = output->GetPointData()->GetArray("BendingStiffness"))
+  {
+    edges->GetPointData()->AddArray(pointBending);
+  }
+}
+} // namespace
+
+int LearnState::Execute(vtkObject* self,
+  vtkMultiProcessController* controller,
+  vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector,
+  const std::function<int(vtkInformation*, vtkInformationVector**, vtkInformationVector*)>& serial,
+  Members M)
+{
+  const int rank = controller->GetLocalProcessId();
+  vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  vtkPolyData* edges = vtkPolyData::GetData(outputVector, 1);
+  const int steps = TimeSteps(inputVector[1]);
+  const int connections = inputVector[1]->GetNumberOfInformationObjects();
+  const bool firstPass = steps == 0 || M.currentTimeIndex == 0;
+  // Ends the sequence on every rank (the serial filter's stop(false)).
+  const auto fail = [&](const char* what)
+  {
+    request->Remove(SDDP::CONTINUE_EXECUTING());
+    M.currentTimeIndex = 0;
+    M.inSequence = false;
+    M.posesLearned = 0;
+    output->Initialize();
+    edges->Initialize();
+    if (what)
+    {
+      vtkErrorWithObjectMacro(self, << what << " (rank " << rank << "); no output.");
+    }
+    return 0;
+  };
+  if (firstPass)
+  {
+    output->Initialize();
+    edges->Initialize();
+    if (!GatherMesh(self, controller, reference, {}, nullptr, true, this->Reference))
+    {
+      return fail(rank == 0 ? nullptr : "LearnStiffness: gathering the reference mesh failed (see rank 0)");
+    }
+  }
+
+  // ---- this pass's poses: checked against the reference piece on each rank, then gathered
+  std::vector<int> passPoses;
+  if (steps > 0)
+  {
+    passPoses.push_back(M.currentTimeIndex);
+  }
+  else
+  {
+    for (int c = 0; c < connections; ++c)
+    {
+      passPoses.push_back(c);
+    }
+  }
+  std::vector<vtkSmartPointer<vtkPolyData>> globalPoses;
+  for (int index : passPoses)
+  {
+    vtkPolyData* pose = vtkPolyData::GetData(inputVector[1], steps > 0 ? 0 : index);
+    const std::string problem = CheckPosePiece(reference, pose);
+    int mine = problem.empty() ? 1 : 0, all = 0;
+    if (!problem.empty())
+    {
+      vtkErrorWithObjectMacro(self, "Pose " << index << " (rank " << rank << "): " << problem);
+    }
+    controller->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      return fail(problem.empty() ? "LearnStiffness: a pose does not fit the reference on another rank" : nullptr);
+    }
+    const vtkIdType np = this->Reference.localPoints;
+    std::vector<double> coords(static_cast<size_t>(3 * np));
+    for (vtkIdType p = 0; p < np; ++p)
+    {
+      pose->GetPoint(p, &coords[3 * p]);
+    }
+    std::vector<vtkIdType> lengths, offsets;
+    std::vector<double> received;
+    if (rank == 0)
+    {
+      for (const auto& points : this->Reference.pointOfRank)
+      {
+        offsets.push_back(lengths.empty() ? 0 : offsets.back() + lengths.back());
+        lengths.push_back(3 * static_cast<vtkIdType>(points.size()));
+      }
+      received.resize(static_cast<size_t>(std::max<vtkIdType>(offsets.back() + lengths.back(), 1)));
+    }
+    controller->GatherV(coords.empty() ? nullptr : coords.data(),
+      received.empty() ? nullptr : received.data(),
+      3 * np,
+      lengths.empty() ? nullptr : lengths.data(),
+      offsets.empty() ? nullptr : offsets.data(),
+      0);
+    if (rank == 0)
+    {
+      auto global = vtkSmartPointer<vtkPolyData>::New();
+      global->CopyStructure(this->Reference.mesh);
+      vtkNew<vtkPoints> points;
+      points->SetDataTypeToDouble();
+      points->SetNumberOfPoints(this->Reference.mesh->GetNumberOfPoints());
+      for (size_t r = 0; r < this->Reference.pointOfRank.size(); ++r)
+      {
+        const auto& pointOf = this->Reference.pointOfRank[r];
+        for (size_t p = 0; p < pointOf.size(); ++p)
+        {
+          points->SetPoint(pointOf[p], &received[offsets[r] + 3 * p]);
+        }
+      }
+      global->SetPoints(points);
+      globalPoses.push_back(global);
+    }
+  }
+
+  // ---- rank 0 runs the serial pass on the global reference and poses; the others mirror it
+  int message[6] = { 0, 0, 0, 0, 0, 0 };
+  if (rank == 0)
+  {
+    auto in0 = Holding(this->Reference.mesh);
+    auto in1 = vtkSmartPointer<vtkInformationVector>::New();
+    for (size_t c = 0; c < globalPoses.size(); ++c)
+    {
+      vtkNew<vtkInformation> info;
+      info->Set(vtkDataObject::DATA_OBJECT(), globalPoses[c]);
+      if (steps > 0)
+      {
+        info->CopyEntry(inputVector[1]->GetInformationObject(0), SDDP::TIME_STEPS());
+      }
+      in1->Append(info);
+    }
+    vtkInformationVector* inputs[2] = { in0, in1 };
+    vtkNew<vtkInformationVector> outputs;
+    for (vtkPolyData* out : { this->GlobalOutput.GetPointer(), this->GlobalEdges.GetPointer() })
+    {
+      vtkNew<vtkInformation> info;
+      info->Set(vtkDataObject::DATA_OBJECT(), out);
+      outputs->Append(info);
+    }
+    message[0] = serial(request, inputs, outputs);
+    message[1] = request->Has(SDDP::CONTINUE_EXECUTING()) ? request->Get(SDDP::CONTINUE_EXECUTING()) : 0;
+    message[2] = M.currentTimeIndex;
+    message[3] = M.inSequence ? 1 : 0;
+    message[4] = M.posesLearned;
+    message[5] = (message[0] == 1 && !message[1] && this->GlobalOutput->GetNumberOfPoints() > 0) ? 1 : 0;
+  }
+  controller->Broadcast(message, 6, 0);
+  if (message[1])
+  {
+    request->Set(SDDP::CONTINUE_EXECUTING(), message[1]);
+  }
+  else
+  {
+    request->Remove(SDDP::CONTINUE_EXECUTING());
+  }
+  M.currentTimeIndex = message[2];
+  M.inSequence = message[3] != 0;
+  M.posesLearned = message[4];
+  if (message[0] != 1)
+  {
+    return fail(rank == 0 ? nullptr : "LearnStiffness failed on rank 0 (see its error)");
+  }
+  if (message[1])
+  {
+    return 1; // the next time step
+  }
+  if (!message[5])
+  {
+    output->Initialize(); // aborted
+    edges->Initialize();
+    return 1;
+  }
+
+  // ---- all poses seen: each rank's reference piece with its learned fields
+  if (reference)
+  {
+    output->ShallowCopy(reference);
+  }
+  if (!ScatterResult(controller, this->Reference, this->GlobalOutput, true, false, output))
+  {
+    return fail("LearnStiffness: sending the learned fields failed");
+  }
+  if (rank == 0)
+  {
+    this->GlobalOutput->Initialize(); // the global copy is not kept
+    this->GlobalEdges->Initialize();
+  }
+  if (output->GetNumberOfPoints() > 0)
+  {
+    LocalEdges(output, edges);
+  }
+  return 1;
+}
 } // namespace vtkMaterialDeformParallel

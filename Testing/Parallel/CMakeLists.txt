@@ -8,7 +8,8 @@ if (NOT PVBATCH_EXECUTABLE OR NOT MPIEXEC_EXECUTABLE)
 endif ()
 set(MATERIALDEFORM_MPI_RANKS 2)
 set(mpi_tests
-  TestParallelMaterialDeform)
+  TestParallelMaterialDeform
+  TestParallelLearnStiffness)
 foreach (name IN LISTS mpi_tests)
   string(REPLACE "TestParallel" "" short "${name}")
   add_test(NAME MaterialDeform.MPI.${short}

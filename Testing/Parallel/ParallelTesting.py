@@ -134,3 +134,27 @@ def finish():
         print(f"{len(failures)} check(s) failed", flush=True)
         sys.exit(1)
     print("all checks passed", flush=True)
+
+
+def write_pieces(directory, stem, V, F, piece_of_face, ranks=2):
+    """Writes V, F as a .pvtp with one .vtp piece per rank (faces by piece_of_face; each piece has
+    the points of its faces, in increasing global order, so shared points are duplicated like a
+    parallel writer would) and the whole mesh as <stem>_full.vtp. Returns (pvtp, full vtp)."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+    import LearnStiffnessTesting as L
+    names = []
+    for r in range(ranks):
+        faces = F[piece_of_face == r]
+        used = np.unique(faces.ravel())
+        local = np.full(len(V), -1, dtype=np.int64)
+        local[used] = np.arange(len(used))
+        names.append(L.write_vtp(os.path.join(directory, f"{stem}_p{r}.vtp"), V[used], local[faces]))
+    pvtp = os.path.join(directory, f"{stem}.pvtp")
+    with open(pvtp, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="0.1" byte_order="LittleEndian">\n'
+                '<PPolyData GhostLevel="0">\n<PPoints><PDataArray type="Float64" NumberOfComponents="3"/></PPoints>\n')
+        for name in names:
+            f.write(f'<Piece Source="{os.path.basename(name)}"/>\n')
+        f.write('</PPolyData>\n</VTKFile>\n')
+    full = L.write_vtp(os.path.join(directory, f"{stem}_full.vtp"), V, F)
+    return pvtp, full
