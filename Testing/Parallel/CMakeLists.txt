@@ -9,6 +9,7 @@ endif ()
 set(MATERIALDEFORM_MPI_RANKS 2)
 set(mpi_tests
   TestParallelMaterialDeform
+  TestParallelAnisotropicDeform
   TestParallelLearnStiffness)
 foreach (name IN LISTS mpi_tests)
   string(REPLACE "TestParallel" "" short "${name}")
