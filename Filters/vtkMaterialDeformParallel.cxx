@@ -830,7 +830,7 @@ int DeformState::Execute(vtkObject* self,
       output->Initialize();
       if (message[0] == 0 && rank != 0)
       {
-        vtkErrorWithObjectMacro(self, "The parallel solve failed (rank 0 or the rank named above reported why); no output on rank " << rank << ".");
+        vtkErrorWithObjectMacro(self, "MaterialDeform failed on another rank (rank 0, or the rank whose error precedes this one, says why); no output on rank " << rank << ".");
       }
       return message[0] == 2 ? 1 : 0;
     }

@@ -10,7 +10,8 @@ set(MATERIALDEFORM_MPI_RANKS 2)
 set(mpi_tests
   TestParallelMaterialDeform
   TestParallelAnisotropicDeform
-  TestParallelLearnStiffness)
+  TestParallelLearnStiffness
+  TestParallelErrors)
 foreach (name IN LISTS mpi_tests)
   string(REPLACE "TestParallel" "" short "${name}")
   add_test(NAME MaterialDeform.MPI.${short}
