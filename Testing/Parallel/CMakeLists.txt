@@ -23,3 +23,15 @@ foreach (name IN LISTS mpi_tests)
     FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
     ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary")
 endforeach ()
+
+# Client/server: pvpython starts `mpiexec -np 2 pvserver`, connects, compares with builtin.
+find_program(PVPYTHON_EXECUTABLE pvpython)
+find_program(PVSERVER_EXECUTABLE pvserver)
+if (PVPYTHON_EXECUTABLE AND PVSERVER_EXECUTABLE)
+  add_test(NAME MaterialDeform.MPI.Server
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestParallelServer.py" "$<TARGET_FILE:MaterialDeformation>")
+  set_tests_properties(MaterialDeform.MPI.Server PROPERTIES TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
+    ENVIRONMENT "MD_MPIEXEC=${MPIEXEC_EXECUTABLE};MD_PVSERVER=${PVSERVER_EXECUTABLE}")
+endif ()
