@@ -80,10 +80,12 @@ std::vector<vtkIdType> GlobalPointIds(vtkMultiProcessController* controller, vtk
       const double extent = -global[3 + c] - global[c];
       diagonal2 += extent > 0 ? extent * extent : 0.0;
     }
+    // Points only: the cells' global ids, which it would also generate, are not needed and
+    // cost most of its time.
     vtkNew<vtkPolyData> copy;
-    if (input)
+    if (input && input->GetPoints())
     {
-      copy->CopyStructure(input);
+      copy->SetPoints(input->GetPoints());
     }
     vtkNew<vtkGenerateGlobalIds> generate;
     generate->SetController(controller);
@@ -536,7 +538,12 @@ bool GatherMesh(vtkObject* self,
   bool localOk,
   Assembly& A)
 {
-  const std::vector<vtkIdType> gids = GlobalPointIds(controller, input);
+  vtkLogScopeF(TRACE, "parallel: gather the pieces to rank 0");
+  const std::vector<vtkIdType> gids = [&]()
+  {
+    vtkLogScopeF(TRACE, "global point ids");
+    return GlobalPointIds(controller, input);
+  }();
   vtkNew<vtkPolyData> piece;
   A.localPoints = input ? input->GetNumberOfPoints() : 0;
   A.localCells = input ? input->GetNumberOfCells() : 0;
@@ -586,7 +593,10 @@ bool GatherMesh(vtkObject* self,
   piece->GetFieldData()->AddArray(status);
 
   std::vector<vtkSmartPointer<vtkDataObject>> received;
-  controller->Gather(piece, received, 0);
+  {
+    vtkLogScopeF(TRACE, "Gather");
+    controller->Gather(piece, received, 0);
+  }
   int ok = 1;
   if (controller->GetLocalProcessId() == 0)
   {
@@ -639,6 +649,7 @@ bool ScatterResult(vtkMultiProcessController* controller,
   bool withPoints,
   vtkPolyData* output)
 {
+  vtkLogScopeF(TRACE, "parallel: scatter the results");
   const int rank = controller->GetLocalProcessId();
   const int ranks = controller->GetNumberOfProcesses();
   struct Field
@@ -842,6 +853,7 @@ int DeformState::Execute(vtkObject* self,
   bool ok = true;
   if (rank == 0)
   {
+    vtkLogScopeF(TRACE, "parallel: deform on rank 0");
     ok = steps.deform(this->Mesh.mesh, globalOut);
   }
   output->ShallowCopy(input);
