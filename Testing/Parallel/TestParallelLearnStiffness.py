@@ -44,6 +44,12 @@ else:
     poses = PVDReader(FileName=os.path.join(work, "poses.pvd"))
 learn = simple.LearnStiffness(Input=reference, Poses=[poses])
 learn.Anisotropic = 1
+# The other mode: one connection per pose (three of them), also read in pieces.
+if T.SERIAL:
+    connected = [XMLPolyDataReader(FileName=[os.path.join(work, f"pose{i}_full.vtp")]) for i in range(3)]
+else:
+    connected = [XMLPartitionedPolydataReader(FileName=[os.path.join(work, f"pose{i}.pvtp")]) for i in range(3)]
+learn3 = simple.LearnStiffness(Input=reference, Poses=connected)
 
 
 def fetch(proxy, port=0):
@@ -57,6 +63,10 @@ learn.UpdatePropertyInformation()
 learned = learn.GetPropertyValue("NumberOfPosesLearned") if learn.GetProperty("NumberOfPosesLearned") else -1
 rest = np.array(out.Points, dtype=float)
 cent = T.centroids(out) if out.GetNumberOfCells() else np.zeros((0, 3))
+out3 = fetch(learn3)
+shear3 = np.array(out3.CellData["ShearStiffness"])
+bend3 = np.array(out3.CellData["BendingStiffness"])
+cent3 = T.centroids(out3) if out3.GetNumberOfCells() else np.zeros((0, 3))
 fields = {name: np.array(out.CellData[name]) for name in
           ("ShearStiffness", "BendingStiffness", "BendingStiffnessX", "BendingStiffnessY", "BendingStiffnessZ")}
 point_bending = np.array(out.PointData["BendingStiffness"])
@@ -68,7 +78,7 @@ edge_values = np.array(edges.CellData["BendingStiffness"])
 
 if T.SERIAL:
     np.savez(T.serial_output_path(), rest=rest, cent=cent, point_bending=point_bending, mid=mid,
-             edge_values=edge_values, learned=learned, **fields)
+             edge_values=edge_values, learned=learned, shear3=shear3, bend3=bend3, cent3=cent3, **fields)
     sys.exit(0)
 
 ranks = T.number_of_ranks()
@@ -92,6 +102,10 @@ check(ee < 1e-9, "edge values equal the serial ones")
 check(len(set(em.tolist())) == len(ref["mid"]), "every serial edge is on some rank")
 check(fields["BendingStiffness"].min() < 0.5, "the knuckles learned low bending (the poses did bend)")
 check(learned == 6 and int(ref["learned"]) == 6, f"6 poses learned (parallel {learned}, serial {ref['learned']})")
+cm3 = T.match(T.keys(cent3), T.keys(ref["cent3"]))
+e3 = np.max([T.relative_difference(shear3, ref["shear3"][cm3]), T.relative_difference(bend3, ref["bend3"][cm3])])
+print(f"3 pose connections: max relative difference {e3:.3e}")
+check(e3 < 1e-9 and bend3.min() < 0.9, "one connection per pose: equal to the serial result")
 inp_cells = T.cells_per_rank(reference, ranks)
 out_cells = T.cells_per_rank(learn, ranks)
 print("cells per rank: reference", inp_cells.tolist(), "output", out_cells.tolist())
