@@ -647,4 +647,5 @@ void vtkLearnStiffness::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InSequence: " << this->InSequence << "\n";
   os << indent << "PassRequested: " << this->PassRequested << "\n";
   os << indent << "RequestedTime: " << this->RequestedTime << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

@@ -665,4 +665,5 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OutputWeights: " << this->OutputWeights << "\n";
   os << indent << "FactorizationCount: " << this->GetFactorizationCount() << "\n";
   os << indent << "NumberOfAnchors: " << this->GetNumberOfAnchors() << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

@@ -60,8 +60,9 @@ std::vector<vtkIdType> GlobalPointIds(vtkMultiProcessController* controller, vtk
     // vtkGenerateGlobalIds is collective: every rank runs it, also an empty one. Pieces may
     // compute a shared point slightly differently (a sphere's seam: sin(2 pi) != 0), so points
     // closer than 1e-9 of the global bounding-box diagonal are the same point.
-    double local[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX,
-      -VTK_DOUBLE_MAX };
+    double local[6] = {
+      VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX
+    };
     for (vtkIdType p = 0; p < n; ++p)
     {
       double x[3];
@@ -172,16 +173,16 @@ bool AssembleArray(const std::vector<vtkSmartPointer<vtkPolyData>>& pieces,
     if (!flag && !arrays[r])
     {
       error = "the piece of " + Rank(static_cast<int>(r)) + " has no " + (association == 0 ? "point" : "cell") +
-        " array '" + name + "', which the piece of " + Rank(firstRank) +
-        " has: every rank's piece needs the arrays the filter reads.";
+              " array '" + name + "', which the piece of " + Rank(firstRank) +
+              " has: every rank's piece needs the arrays the filter reads.";
       return false;
     }
     if (arrays[r] && arrays[r]->GetNumberOfComponents() != first->GetNumberOfComponents())
     {
       std::ostringstream s;
-      s << (association == 0 ? "point" : "cell") << " array '" << name << "' has "
-        << arrays[r]->GetNumberOfComponents() << " components on " << Rank(static_cast<int>(r)) << " and "
-        << first->GetNumberOfComponents() << " on " << Rank(firstRank) << ".";
+      s << (association == 0 ? "point" : "cell") << " array '" << name << "' has " << arrays[r]->GetNumberOfComponents()
+        << " components on " << Rank(static_cast<int>(r)) << " and " << first->GetNumberOfComponents() << " on "
+        << Rank(firstRank) << ".";
       error = s.str();
       return false;
     }
@@ -229,8 +230,10 @@ bool AssembleArray(const std::vector<vtkSmartPointer<vtkPolyData>>& pieces,
 }
 
 /// Rank 0: the global mesh from the gathered pieces.
-bool Assemble(
-  const std::vector<vtkSmartPointer<vtkPolyData>>& pieces, const std::vector<ArrayChoice>& arrays, Assembly& A, std::string& error)
+bool Assemble(const std::vector<vtkSmartPointer<vtkPolyData>>& pieces,
+  const std::vector<ArrayChoice>& arrays,
+  Assembly& A,
+  std::string& error)
 {
   const size_t ranks = pieces.size();
   // ---- points, merged by global id, in increasing id order
@@ -240,7 +243,7 @@ bool Assemble(
   {
     gids[r] = vtkIdTypeArray::SafeDownCast(pieces[r]->GetPointData()->GetArray(GlobalIdName));
     if (pieces[r]->GetNumberOfPoints() > 0 &&
-      (!gids[r] || gids[r]->GetNumberOfTuples() != pieces[r]->GetNumberOfPoints()))
+        (!gids[r] || gids[r]->GetNumberOfTuples() != pieces[r]->GetNumberOfPoints()))
     {
       error = "the piece of " + Rank(static_cast<int>(r)) + " arrived without global point ids.";
       return false;
@@ -393,8 +396,13 @@ bool Assemble(
     {
       continue; // listed twice
     }
-    if (!AssembleArray(
-          pieces, choice.first, onPoints ? 0 : 1, onPoints ? A.pointOfRank : ownedCell, onPoints ? n : m, target, error))
+    if (!AssembleArray(pieces,
+          choice.first,
+          onPoints ? 0 : 1,
+          onPoints ? A.pointOfRank : ownedCell,
+          onPoints ? n : m,
+          target,
+          error))
     {
       return false;
     }
@@ -417,9 +425,8 @@ void AddFlags(vtkPolyData* input, vtkSelectionNode* node, const std::string& nam
              : static_cast<vtkDataSetAttributes*>(flags->GetCellData()))
     ->AddArray(values);
   vtkInformation* props = node->GetProperties();
-  if (count == 0 ||
-    (props->Has(vtkSelectionNode::PROCESS_ID()) && props->Get(vtkSelectionNode::PROCESS_ID()) >= 0 &&
-      props->Get(vtkSelectionNode::PROCESS_ID()) != rank))
+  if (count == 0 || (props->Has(vtkSelectionNode::PROCESS_ID()) && props->Get(vtkSelectionNode::PROCESS_ID()) >= 0 &&
+                      props->Get(vtkSelectionNode::PROCESS_ID()) != rank))
   {
     return;
   }
@@ -624,8 +631,10 @@ bool GatherMesh(vtkObject* self,
     }
     if (ok)
     {
-      vtkLogF(TRACE, "parallel: global mesh of %lld points, %lld cells from %d ranks",
-        static_cast<long long>(A.mesh->GetNumberOfPoints()), static_cast<long long>(A.mesh->GetNumberOfCells()),
+      vtkLogF(TRACE,
+        "parallel: global mesh of %lld points, %lld cells from %d ranks",
+        static_cast<long long>(A.mesh->GetNumberOfPoints()),
+        static_cast<long long>(A.mesh->GetNumberOfCells()),
         static_cast<int>(received.size()));
     }
     if (!ok && !error.empty())
@@ -752,12 +761,8 @@ bool ScatterResult(vtkMultiProcessController* controller,
   }
   const vtkIdType np = A.localPoints, nc = A.localCells;
   std::vector<double> received(static_cast<size_t>(std::max<vtkIdType>(lengthOf(np, nc), 1)));
-  controller->ScatterV(send.empty() ? nullptr : send.data(),
-    received.data(),
-    lengths.data(),
-    offsets.data(),
-    lengthOf(np, nc),
-    0);
+  controller->ScatterV(
+    send.empty() ? nullptr : send.data(), received.data(), lengths.data(), offsets.data(), lengthOf(np, nc), 0);
   size_t at = 0;
   if (pointsFlag && output->GetPoints())
   {
@@ -841,7 +846,10 @@ int DeformState::Execute(vtkObject* self,
       output->Initialize();
       if (message[0] == 0 && rank != 0)
       {
-        vtkErrorWithObjectMacro(self, "MaterialDeform failed on another rank (rank 0, or the rank whose error precedes this one, says why); no output on rank " << rank << ".");
+        vtkErrorWithObjectMacro(self,
+          "MaterialDeform failed on another rank (rank 0, or the rank whose error precedes this one, says why); no "
+          "output on rank "
+            << rank << ".");
       }
       return message[0] == 2 ? 1 : 0;
     }
@@ -862,7 +870,8 @@ int DeformState::Execute(vtkObject* self,
     output->Initialize();
     if (rank != 0)
     {
-      vtkErrorWithObjectMacro(self, "The parallel solve failed on rank 0 (see its error); no output on rank " << rank << ".");
+      vtkErrorWithObjectMacro(
+        self, "The parallel solve failed on rank 0 (see its error); no output on rank " << rank << ".");
     }
     return 0;
   }
@@ -903,10 +912,10 @@ std::string CheckPosePiece(vtkPolyData* reference, vtkPolyData* pose)
   vtkCellArray* a = reference->GetPolys();
   vtkCellArray* b = pose->GetPolys();
   if (a->GetNumberOfCells() != b->GetNumberOfCells() ||
-    a->GetNumberOfConnectivityIds() != b->GetNumberOfConnectivityIds())
+      a->GetNumberOfConnectivityIds() != b->GetNumberOfConnectivityIds())
   {
-    s << "has " << b->GetNumberOfCells() << " polygons on this rank, the reference's piece "
-      << a->GetNumberOfCells() << ": poses need the reference's points and triangles, split the same way.";
+    s << "has " << b->GetNumberOfCells() << " polygons on this rank, the reference's piece " << a->GetNumberOfCells()
+      << ": poses need the reference's points and triangles, split the same way.";
     return s.str();
   }
   vtkNew<vtkIdList> ia, ib;
