@@ -61,10 +61,15 @@ X2 = np.array(out2.Points, dtype=float)
 d.UpdatePropertyInformation()
 factorizations = d.GetPropertyValue("FactorizationCount")
 anchors = d.GetPropertyValue("NumberOfAnchors")
+# Drag and drop: anchor 1 to a target, its rotation searched (a re-preparation: new pin set).
+d.DragAnchor = 1
+d.TargetPosition = [-0.1, -0.55, 0.15]
+X3 = np.array(T.fetch(d).Points, dtype=float)
+d.DragAnchor = -1
 rest = np.array(tagged.Points, dtype=float)
 
 if T.SERIAL:
-    np.savez(T.serial_output_path(), rest=rest, X1=X1, X2=X2, cent=cent, anchor=anchor, W=W)
+    np.savez(T.serial_output_path(), rest=rest, X1=X1, X2=X2, X3=X3, cent=cent, anchor=anchor, W=W)
     sys.exit(0)
 
 ranks = T.number_of_ranks()
@@ -81,6 +86,9 @@ print(f"max relative difference parallel vs serial: deform {e1:.3e}, update {e2:
 check(e1 < 1e-9, "deformed points equal the serial ones (1e-9 relative)")
 check(e2 < 1e-9, "after a rotation change too (1e-9 relative)")
 check(ew < 1e-9, "BlendWeights equal the serial ones")
+e3 = T.relative_difference(X3, ref["X3"][pm])
+print(f"drag: max relative difference parallel vs serial {e3:.3e}")
+check(e3 < 1e-9 and T.relative_difference(X3, X2) > 1e-3, "a drag equals the serial one (1e-9 relative)")
 check(np.array_equal(anchor, ref["anchor"][cm]), "AnchorId equals the serial one (same numbering)")
 check(anchors == 2 and (anchor >= 0).sum() == len(patch), "2 anchors from the parallel selection")
 check(factorizations == 1, f"the rotation change re-used the factorizations (count {factorizations})")
