@@ -1,0 +1,196 @@
+"""What every example shares: the command line, loading the plugin, numpy meshes as pipeline
+sources, reading results back, side-by-side pictures with captions, checks."""
+import argparse
+import os
+import sys
+
+import numpy as np
+from paraview import servermanager as sm
+from paraview import simple
+from vtkmodules.numpy_interface import dataset_adapter as dsa
+from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def setup(description):
+    """Parses --plugin / --output, loads the plugin, returns the output directory."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--plugin", help="MaterialDeformation.so (default: loaded through PV_PLUGIN_PATH)")
+    parser.add_argument("--output", default=os.path.join(HERE, "output"), help="directory for .vtp and .png")
+    args = parser.parse_args()
+    if args.plugin:
+        simple.LoadPlugin(os.path.abspath(args.plugin), remote=False)
+    if not hasattr(simple, "MaterialDeform"):
+        sys.exit("MaterialDeformation is not loaded: pass --plugin PATH/MaterialDeformation.so or set PV_PLUGIN_PATH")
+    os.makedirs(args.output, exist_ok=True)
+    return args.output
+
+
+def source(V, F, point_arrays=None, cell_arrays=None):
+    """A pipeline source holding the triangle mesh (V, F) and the given numpy arrays."""
+    mesh = vtkPolyData()
+    points = vtkPoints()
+    points.SetData(numpy_to_vtk(np.ascontiguousarray(V, dtype=float), deep=1))
+    mesh.SetPoints(points)
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtkIdTypeArray(np.arange(0, 3 * len(F) + 1, 3, dtype=np.int64), deep=1),
+                  numpy_to_vtkIdTypeArray(np.ascontiguousarray(F, dtype=np.int64).ravel(), deep=1))
+    mesh.SetPolys(cells)
+    wrapped = dsa.WrapDataObject(mesh)
+    for name, values in (point_arrays or {}).items():
+        wrapped.PointData.append(np.ascontiguousarray(values), name)
+    for name, values in (cell_arrays or {}).items():
+        wrapped.CellData.append(np.ascontiguousarray(values), name)
+    producer = simple.PVTrivialProducer()
+    producer.GetClientSideObject().SetOutput(mesh)
+    producer.UpdatePipeline()
+    return producer
+
+
+def fetch(proxy):
+    """The proxy's output as a wrapped vtkPolyData (numpy access)."""
+    proxy.UpdatePipeline()
+    return dsa.WrapDataObject(sm.Fetch(proxy))
+
+
+def points(proxy):
+    return np.array(fetch(proxy).Points, dtype=float)
+
+
+def save(proxy, directory, name):
+    # Binary, not appended: appended XML from this VTK does not read back (vtk/vtk#19258).
+    path = os.path.join(directory, name)
+    simple.SaveData(path, proxy=proxy, DataMode="Binary")
+    return path
+
+
+def cell_selection(cells):
+    """An ID selection of the given cells; each edge-connected patch becomes one anchor,
+    numbered by its smallest cell id."""
+    return simple.IDSelectionSource(IDs=[v for c in np.asarray(cells).ravel() for v in (0, int(c))],
+                                    FieldType="CELL")
+
+
+class Panel:
+    """One picture panel: a proxy, its caption, what colors it and how it is viewed."""
+
+    def __init__(self, proxy, caption, color=None, component=None, legend=False):
+        self.proxy, self.caption, self.color, self.component = proxy, caption, color, component
+        self.legend = legend
+
+
+def picture(path, panels, luts, rows=1, size=(900, 450), direction=(0, 0, 1), up=(0, 1, 0), margin=1.15,
+            font_size=11):
+    """Renders the panels in a rows x columns grid with one shared scale (parallel projection:
+    the same length is the same number of pixels in every panel) and saves the PNG.
+    luts: array name -> (preset, range, log scale)."""
+    columns = -(-len(panels) // rows)
+    width, height = size[0] / columns, size[1] / rows
+    direction = np.asarray(direction, float) / np.linalg.norm(direction)
+    right = np.cross(np.asarray(up, float), direction)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(direction, right)
+    # One scale for all panels: the largest half-extent any panel needs.
+    extents = []
+    for panel in panels:
+        b = np.array(fetch(panel.proxy).GetBounds()).reshape(3, 2)
+        corners = np.array(np.meshgrid(*b, indexing="ij")).reshape(3, -1).T
+        u, v = corners @ right, corners @ true_up
+        centre = corners.mean(axis=0)
+        extents.append((centre, 0.5 * (u.max() - u.min()), 0.5 * (v.max() - v.min())))
+    scale = margin * max(max(h, w * height / width) for _, w, h in extents)
+
+    layout = simple.CreateLayout(os.path.basename(path))
+    split_grid(layout, rows, columns)
+    for k, (panel, (centre, _, _)) in enumerate(zip(panels, extents)):
+        view = simple.CreateView("RenderView")
+        view.OrientationAxesVisibility = 0
+        view.UseColorPaletteForBackground = 0
+        view.Background = [1, 1, 1]
+        simple.AssignViewToLayout(view=view, layout=layout, hint=grid_cell(k // columns, k % columns, rows, columns))
+        rep = simple.Show(panel.proxy, view)
+        rep.Specular = 0.2
+        if panel.color:
+            simple.ColorBy(rep, panel.color)
+            rep.LookupTable = simple.GetColorTransferFunction(panel.color[1])
+            if panel.component is not None:
+                rep.LookupTable.VectorMode = "Component"
+                rep.LookupTable.VectorComponent = panel.component
+            if panel.legend:
+                legend = simple.GetScalarBar(rep.LookupTable, view)
+                legend.Title, legend.ComponentTitle = panel.color[1], ""
+                legend.TitleColor = legend.LabelColor = [0, 0, 0]
+                legend.TitleFontSize = legend.LabelFontSize = 11
+                legend.Orientation = "Horizontal"
+                legend.WindowLocation = "Lower Center"
+                legend.ScalarBarLength = 0.6
+                legend.ScalarBarThickness = 10
+                legend.AutomaticLabelFormat, legend.RangeLabelFormat = 0, "%.3g"
+                legend.DrawTickLabels = 0
+                rep.SetScalarBarVisibility(view, True)
+        else:
+            rep.ColorArrayName = ["POINTS", ""]
+            rep.AmbientColor = rep.DiffuseColor = [0.85, 0.85, 0.8]
+        caption = simple.Show(simple.Text(Text=panel.caption), view)
+        caption.Color = [0, 0, 0]
+        caption.FontSize = font_size
+        caption.WindowLocation = "Upper Center"
+        view.CameraFocalPoint = list(centre)
+        view.CameraPosition = list(centre + 100 * scale * direction)
+        view.CameraViewUp = list(true_up)
+        view.CameraParallelProjection = 1
+        view.CameraParallelScale = scale
+    # After ColorBy, which rescales a new color map to the data.
+    for name, (preset, value_range, log) in luts.items():
+        lut = simple.GetColorTransferFunction(name)
+        lut.ApplyPreset(preset, True)
+        lut.AutomaticRescaleRangeMode = "Never"
+        lut.RescaleTransferFunction(*value_range)
+        lut.UseLogScale = int(log)
+    simple.SaveScreenshot(path, layout, ImageResolution=list(size))
+    print("wrote", path)
+
+
+def split_grid(layout, rows, columns):
+    """Splits the layout into rows x columns equal cells (rows first, then each row)."""
+    def split(cell, count, horizontal):
+        # A binary split tree: cell c has children 2c + 1 (left/top) and 2c + 2.
+        leaves = [cell]
+        while count > 1:
+            (layout.SplitHorizontal if horizontal else layout.SplitVertical)(cell, 1.0 / count)
+            leaves[-1:] = [2 * cell + 1, 2 * cell + 2]
+            cell, count = 2 * cell + 2, count - 1
+        return leaves
+
+    for row_cell in split(0, rows, False):
+        split(row_cell, columns, True)
+
+
+def grid_cell(row, column, rows, columns):
+    """The layout cell index of (row, column) after split_grid."""
+    def leaf(cell, index, count):
+        for _ in range(index):
+            cell = 2 * cell + 2
+        return cell if index == count - 1 else 2 * cell + 1
+
+    return leaf(leaf(0, row, rows), column, columns)
+
+
+failures = []
+
+
+def check(condition, what):
+    """Prints the check; the example exits non-zero at finish() if any failed."""
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def finish():
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        sys.exit(1)
+    print("all checks passed")
