@@ -77,35 +77,36 @@ def cell_selection(cells):
 class Panel:
     """One picture panel: a proxy, its caption, what colors it and how it is viewed."""
 
-    def __init__(self, proxy, caption, color=None, component=None, legend=False):
+    def __init__(self, proxy, caption, color=None, component=None, legend=False, direction=None, up=None):
         self.proxy, self.caption, self.color, self.component = proxy, caption, color, component
-        self.legend = legend
+        self.legend, self.direction, self.up = legend, direction, up
 
 
 def picture(path, panels, luts, rows=1, size=(900, 450), direction=(0, 0, 1), up=(0, 1, 0), margin=1.15,
             font_size=11):
     """Renders the panels in a rows x columns grid with one shared scale (parallel projection:
     the same length is the same number of pixels in every panel) and saves the PNG.
-    luts: array name -> (preset, range, log scale)."""
+    luts: array name -> (preset, range, log scale); direction, up: the camera of the panels
+    that do not set their own."""
     columns = -(-len(panels) // rows)
     width, height = size[0] / columns, size[1] / rows
-    direction = np.asarray(direction, float) / np.linalg.norm(direction)
-    right = np.cross(np.asarray(up, float), direction)
-    right /= np.linalg.norm(right)
-    true_up = np.cross(direction, right)
     # One scale for all panels: the largest half-extent any panel needs.
-    extents = []
+    cameras = []
     for panel in panels:
+        d = np.asarray(panel.direction or direction, float)
+        d /= np.linalg.norm(d)
+        right = np.cross(np.asarray(panel.up or up, float), d)
+        right /= np.linalg.norm(right)
         b = np.array(fetch(panel.proxy).GetBounds()).reshape(3, 2)
         corners = np.array(np.meshgrid(*b, indexing="ij")).reshape(3, -1).T
-        u, v = corners @ right, corners @ true_up
-        centre = corners.mean(axis=0)
-        extents.append((centre, 0.5 * (u.max() - u.min()), 0.5 * (v.max() - v.min())))
-    scale = margin * max(max(h, w * height / width) for _, w, h in extents)
+        u, v = corners @ right, corners @ np.cross(d, right)
+        cameras.append((corners.mean(axis=0), d, np.cross(d, right),
+                        max(0.5 * (v.max() - v.min()), 0.5 * (u.max() - u.min()) * height / width)))
+    scale = margin * max(c[3] for c in cameras)
 
     layout = simple.CreateLayout(os.path.basename(path))
     split_grid(layout, rows, columns)
-    for k, (panel, (centre, _, _)) in enumerate(zip(panels, extents)):
+    for k, (panel, (centre, d, true_up, _)) in enumerate(zip(panels, cameras)):
         view = simple.CreateView("RenderView")
         view.OrientationAxesVisibility = 0
         view.UseColorPaletteForBackground = 0
@@ -139,7 +140,7 @@ def picture(path, panels, luts, rows=1, size=(900, 450), direction=(0, 0, 1), up
         caption.FontSize = font_size
         caption.WindowLocation = "Upper Center"
         view.CameraFocalPoint = list(centre)
-        view.CameraPosition = list(centre + 100 * scale * direction)
+        view.CameraPosition = list(centre + 100 * scale * d)
         view.CameraViewUp = list(true_up)
         view.CameraParallelProjection = 1
         view.CameraParallelScale = scale
@@ -177,6 +178,30 @@ def grid_cell(row, column, rows, columns):
         return cell if index == count - 1 else 2 * cell + 1
 
     return leaf(leaf(0, row, rows), column, columns)
+
+
+def cross_sections(V, length, count):
+    """Point ids of the bar's lattice cross-sections x = i length / count, i = 0..count."""
+    return [np.flatnonzero(np.isclose(V[:, 0], length * i / count)) for i in range(count + 1)]
+
+
+def angle_about(axis, rest, deformed):
+    """Best-fit rotation angle (radians) about the unit axis taking the rest points (about their
+    centroid) to the deformed ones, both projected onto the plane normal to the axis."""
+    axis = np.asarray(axis, float)
+    r, d = rest - rest.mean(axis=0), deformed - deformed.mean(axis=0)
+    r, d = r - np.outer(r @ axis, axis), d - np.outer(d @ axis, axis)
+    return np.arctan2(np.sum(np.cross(r, d) @ axis), np.sum(r * d))
+
+
+def rotation_vector(rest, deformed):
+    """The best-fit rotation (Kabsch) from rest to deformed points, as a rotation vector."""
+    H = (deformed - deformed.mean(axis=0)).T @ (rest - rest.mean(axis=0))
+    U, _, Wt = np.linalg.svd(H)
+    R = U @ np.diag([1, 1, np.sign(np.linalg.det(U @ Wt))]) @ Wt
+    angle = np.arccos(np.clip(0.5 * (np.trace(R) - 1), -1, 1))
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return angle * axis / max(np.linalg.norm(axis), 1e-300)
 
 
 failures = []
