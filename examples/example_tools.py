@@ -75,7 +75,9 @@ def cell_selection(cells):
 
 
 class Panel:
-    """One picture panel: a proxy, its caption, what colors it and how it is viewed."""
+    """One picture panel: a proxy, its caption, what colors it (an (association, array) pair,
+    a component), whether it shows the color legend (True: at the bottom, or a ParaView
+    window location) and, optionally, its own camera direction and up vector."""
 
     def __init__(self, proxy, caption, color=None, component=None, legend=False, direction=None, up=None):
         self.proxy, self.caption, self.color, self.component = proxy, caption, color, component
@@ -126,8 +128,8 @@ def picture(path, panels, luts, rows=1, size=(900, 450), direction=(0, 0, 1), up
                 legend.TitleColor = legend.LabelColor = [0, 0, 0]
                 legend.TitleFontSize = legend.LabelFontSize = 11
                 legend.Orientation = "Horizontal"
-                legend.WindowLocation = "Lower Center"
-                legend.ScalarBarLength = 0.6
+                legend.WindowLocation = "Lower Center" if panel.legend is True else panel.legend
+                legend.ScalarBarLength = 0.6 if panel.legend is True else 0.25
                 legend.ScalarBarThickness = 10
                 legend.AutomaticLabelFormat, legend.RangeLabelFormat = 0, "%.3g"
                 legend.DrawTickLabels = 0
