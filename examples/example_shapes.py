@@ -100,15 +100,16 @@ STROKES = {
 }
 
 
-def letter_texture(points, text, origin, height, stroke):
+def letter_texture(points, text, origin, height, stroke, spacing):
     """A 0..1 "texture" value per point: 1 within stroke / 2 of the letters of `text` (each
-    scaled to `height`, the first one's lower left corner at `origin`), 0 beyond, a linear
-    ramp over one stroke width between (a bitmap with anti-aliased edges)."""
+    scaled to `height`, the first one's lower left corner at `origin`, `spacing` from one
+    letter's left edge to the next one's), 0 beyond, a linear ramp over one stroke width
+    between (a bitmap with anti-aliased edges)."""
     scale = height / 1.4
     p = np.asarray(points, dtype=float)[:, :2]
     distance = np.full(len(p), np.inf)
     for k, letter in enumerate(text):
-        corner = np.asarray(origin, dtype=float) + [1.5 * scale * k, 0.0]
+        corner = np.asarray(origin, dtype=float) + [spacing * k, 0.0]
         for polyline in STROKES[letter]:
             q = corner + scale * np.asarray(polyline, dtype=float)
             for a, b in zip(q[:-1], q[1:]):
