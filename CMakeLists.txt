@@ -30,4 +30,5 @@ paraview_plugin_build(
 
 if (BUILD_TESTING)
   add_subdirectory(Testing)
+  add_subdirectory(examples)
 endif ()

@@ -61,7 +61,8 @@ for name, deform in (("uniform", uniform), ("girth", material)):
     ratio, total = curvature_ratio(deform)
     ratios[name] = ratio
     print(f"{name:8s}: tip / base curvature ratio {ratio:5.2f}, centre line turns {total:5.1f} deg")
-    tools.check(0.7 * CURL_DEGREES < total < 1.05 * CURL_DEGREES, f"{name}: the tip turns by about {CURL_DEGREES:.0f} deg")
+    tools.check(0.7 * CURL_DEGREES < total < 1.05 * CURL_DEGREES,
+                f"{name}: the centre line turns by about {CURL_DEGREES:.0f} deg")
 tools.check(0.5 < ratios["uniform"] < 2.0, "uniform material: an arc (curvature ratio near 1)")
 tools.check(ratios["girth"] > 3.0, "girth stiffness: a spiral (tip curls more than 3x the base)")
 

@@ -20,7 +20,8 @@ TWIST, BEND = 150.0, 90.0
 output = tools.setup(__doc__)
 V, F = shapes.box(LX, 1.0, 1.0, NX, 4, 4)
 x = V[F].mean(axis=1)[:, 0]
-bar = tools.source(V, F, cell_arrays={"AnchorId": np.where(x < 1e-9, 0, np.where(x > LX - 1e-9, 1, -1)).astype(np.int32)})
+anchors = np.where(x < 1e-9, 0, np.where(x > LX - 1e-9, 1, -1)).astype(np.int32)  # the end caps
+bar = tools.source(V, F, cell_arrays={"AnchorId": anchors})
 middle = np.flatnonzero((x > LX / 3) & (x < 2 * LX / 3))
 stiff = simple.PaintStiffness(Input=bar, Selection=tools.cell_selection(middle), Value=100.0)
 uniform = simple.PaintStiffness(Input=bar, Value=1.0)  # the same array, 1 everywhere: colors alike

@@ -64,7 +64,7 @@ def knuckle_share(d):
     return turn[knuckle].sum() / turn.sum(), np.linalg.norm(X[tip].mean(axis=0) - target)
 
 
-panels = [tools.Panel(learned, f"stiffness learned from {POSES} poses", ("POINTS", "BendingStiffness"),
+panels = [tools.Panel(learned, f"learned from {POSES} poses", ("POINTS", "BendingStiffness"),
                       legend=True)]
 shares = {}
 for name, material in (("uniform", False), ("learned", True)):
@@ -72,11 +72,11 @@ for name, material in (("uniform", False), ("learned", True)):
     tools.save(d, output, f"fig15_drag_{name}.vtp")
     share, miss = knuckle_share(d)
     shares[name] = share
-    angle = np.degrees(tools.fetch(d).FieldData["DragAngle"][0])
+    angle = abs(np.degrees(tools.fetch(d).FieldData["DragAngle"][0]))  # about DragAxis, here -z
     print(f"{name:8s}: {100 * share:4.1f} % of the turning at the knuckles ({100 * knuckle.mean():.0f} % of the "
           f"length); tip turned {angle:.1f} deg, {miss:.1e} from the target")
     tools.check(miss < 1e-4, f"{name}: the tip is on the target")
-    panels.append(tools.Panel(d, f"tip dragged, {name}:\n{100 * share:.0f} % of the bend at the knuckles",
+    panels.append(tools.Panel(d, f"tip dragged, {name}:\n{100 * share:.0f} % bend at the knuckles",
                               ("POINTS", "BendingStiffness") if material else None))
 tools.check(shares["uniform"] < 0.45, "uniform: the finger bends all along (< 45 % at the knuckles)")
 tools.check(shares["learned"] > 0.8, "learned: the finger bends at its knuckles (> 80 % there)")
