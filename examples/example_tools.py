@@ -118,7 +118,6 @@ def picture(path, panels, luts, rows=1, size=(900, 450), direction=(0, 0, 1), up
         rep.Specular = 0.2
         if panel.color:
             simple.ColorBy(rep, panel.color)
-            rep.LookupTable = simple.GetColorTransferFunction(panel.color[1])
             if panel.component is not None:
                 rep.LookupTable.VectorMode = "Component"
                 rep.LookupTable.VectorComponent = panel.component
