@@ -16,6 +16,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSelection.h"
+#include "vtkSelectionNode.h"
 
 #include "vtkMaterialDeformInternals.h"
 
@@ -292,11 +293,21 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
         vtkErrorMacro("Selection node " << node << ": " << error);
         return false;
       }
+      const std::string beyond = IdsBeyondInput(input, selNode);
       if (std::find(selected.begin(), selected.end(), 1) == selected.end())
       {
         vtkErrorMacro("Selection node " << node << " (of " << selection->GetNumberOfNodes()
-                                        << ") selects no triangles of the input, so it gives no anchor.");
+                                        << ") selects no triangles of the input, so it gives no anchor"
+                                        << (beyond.empty() ? "" : " (" + beyond + ")")
+                                        << (selNode->GetFieldType() == vtkSelectionNode::POINT
+                                               ? " (a point selection selects the faces whose three points are all "
+                                                 "selected)."
+                                               : "."));
         return false;
+      }
+      if (!beyond.empty())
+      {
+        vtkWarningMacro("Selection node " << node << ": " << beyond << ".");
       }
       // Edge-connected components of the node's faces, numbered by smallest cell id
       // (triangles are in cell id order, so by smallest triangle index).
@@ -316,11 +327,6 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
         {
           continue;
         }
-        const int r = mdcore::find_root(parent, f);
-        if (anchorOfRoot[r] < 0)
-        {
-          anchorOfRoot[r] = k++;
-        }
         if (problem.anchorOfFace[f] >= 0)
         {
           if (overlaps++ == 0)
@@ -328,6 +334,13 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
             firstOverlap = f;
           }
           continue;
+        }
+        // A component numbered by its first face not taken by an earlier node (one that lies
+        // wholly in earlier nodes gives no anchor, rather than an empty one).
+        const int r = mdcore::find_root(parent, f);
+        if (anchorOfRoot[r] < 0)
+        {
+          anchorOfRoot[r] = k++;
         }
         problem.anchorOfFace[f] = anchorOfRoot[r];
       }
@@ -342,6 +355,13 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   else
   {
     vtkDataArray* ids = this->AnchorIdArray ? input->GetCellData()->GetArray(this->AnchorIdArray) : nullptr;
+    if (!ids && this->AnchorIdArray && input->GetCellData()->GetAbstractArray(this->AnchorIdArray))
+    {
+      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' is not numeric ("
+                                        << input->GetCellData()->GetAbstractArray(this->AnchorIdArray)->GetClassName()
+                                        << "): it must be an integer cell array with 1 component.");
+      return false;
+    }
     if (!ids)
     {
       vtkErrorMacro("No anchors: connect a selection of anchor cells to the Selection input, or give an integer "

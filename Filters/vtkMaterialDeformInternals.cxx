@@ -173,6 +173,41 @@ bool SelectedTriangles(vtkPolyData* input,
   return true;
 }
 
+std::string IdsBeyondInput(vtkPolyData* input, vtkSelectionNode* node)
+{
+  const int field = node->GetFieldType();
+  vtkDataArray* ids = vtkDataArray::SafeDownCast(node->GetSelectionList());
+  if (node->GetContentType() != vtkSelectionNode::INDICES || !ids ||
+      (field != vtkSelectionNode::CELL && field != vtkSelectionNode::POINT))
+  {
+    return {};
+  }
+  const bool cells = field == vtkSelectionNode::CELL;
+  const vtkIdType count = cells ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+  vtkIdType beyond = 0;
+  double first = 0;
+  for (vtkIdType i = 0; i < ids->GetNumberOfTuples(); ++i)
+  {
+    const double id = ids->GetComponent(i, 0);
+    if (!(id >= 0 && id < count) && beyond++ == 0)
+    {
+      first = id;
+    }
+  }
+  if (beyond == 0)
+  {
+    return {};
+  }
+  return Cat(beyond,
+    cells ? " cell" : " point",
+    " ids beyond the input's ",
+    count,
+    cells ? " cells" : " points",
+    " (the first is ",
+    static_cast<long long>(first),
+    ") are ignored");
+}
+
 bool IsIntegerType(int type)
 {
   switch (type)
@@ -228,7 +263,37 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   array = data->GetArray(name);
   if (!array)
   {
-    error = Cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
+    vtkAbstractArray* other = data->GetAbstractArray(name);
+    error = other ? Cat(what,
+                      " array '",
+                      name,
+                      "' (",
+                      AssociationName(association),
+                      ") is not numeric (",
+                      other->GetClassName(),
+                      "): stiffness needs numbers")
+                  : Cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
+    array = nullptr;
+    return false;
+  }
+  const vtkIdType expected = association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints()
+                                                                                    : input->GetNumberOfCells();
+  if (array->GetNumberOfTuples() != expected)
+  {
+    error = Cat(what,
+      " array '",
+      name,
+      "' (",
+      AssociationName(association),
+      ") has ",
+      array->GetNumberOfTuples(),
+      " tuples; the input has ",
+      expected,
+      association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? " points" : " cells",
+      ": one value per ",
+      association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? "point" : "cell",
+      " is needed");
+    array = nullptr;
     return false;
   }
   const int nc = array->GetNumberOfComponents();

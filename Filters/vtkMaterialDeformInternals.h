@@ -56,6 +56,10 @@ bool SelectedTriangles(vtkPolyData* input,
   std::vector<char>& selected,
   std::string& error);
 
+/// For an index selection node (cell or point ids): a warning naming the ids beyond the
+/// input's cells or points, which vtkExtractSelection ignores silently; empty if none.
+std::string IdsBeyondInput(vtkPolyData* input, vtkSelectionNode* node);
+
 bool IsIntegerType(int vtkType);
 std::string AssociationName(int association);
 

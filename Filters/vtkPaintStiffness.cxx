@@ -227,6 +227,18 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
                                                                      << " lines): nothing to paint.");
     return 0;
   }
+  for (int f = 0; f < m; ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      if (tris.faces(f, c) < 0 || tris.faces(f, c) >= input->GetNumberOfPoints())
+      {
+        vtkErrorMacro("Cell " << tris.cellOfTriangle[f] << " uses point " << tris.faces(f, c) << " beyond the "
+                              << input->GetNumberOfPoints() << " points of the input.");
+        return 0;
+      }
+    }
+  }
   vtkNew<vtkPolyData> mesh; // for cell point queries without building links on the input
   mesh->ShallowCopy(input);
   const vtkIdType n = input->GetNumberOfPoints(), numCells = input->GetNumberOfCells();
@@ -235,6 +247,12 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   for (vtkIdType p = 0; p < n; ++p)
   {
     input->GetPoint(p, V.row(p).data());
+    if (!V.row(p).allFinite())
+    {
+      vtkErrorMacro("Input point " << p << " is not finite (" << V(p, 0) << " " << V(p, 1) << " " << V(p, 2)
+                                   << "): PaintStiffness needs finite coordinates (fix or remove that point).");
+      return 0;
+    }
   }
 
   // ---- selection -> triangles
@@ -249,6 +267,10 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       {
         vtkErrorMacro("Selection node " << node << ": " << error << ".");
         return 0;
+      }
+      if (const std::string beyond = IdsBeyondInput(input, selection->GetNode(node)); !beyond.empty())
+      {
+        vtkWarningMacro("Selection node " << node << ": " << beyond << ".");
       }
       for (int f = 0; f < m; ++f)
       {
@@ -304,6 +326,13 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
                               << (values ? "" : " and is not numeric")
                               << "; PaintStiffness paints 1-component stiffness arrays (choose another "
                                  "ArrayName).");
+      return 0;
+    }
+    if (values->GetNumberOfTuples() != k)
+    {
+      vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
+                              << values->GetNumberOfTuples() << " tuples; the input has " << k << " " << where
+                              << "s: it cannot be painted (choose another ArrayName).");
       return 0;
     }
     for (vtkIdType i = 0; i < k; ++i)
@@ -405,6 +434,15 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
                                      << texture->GetNumberOfComponents()
                                      << " components; it must be a scalar (e.g. make one with a Calculator).");
+      return 0;
+    }
+    const vtkIdType textureCount =
+      association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
+    if (texture->GetNumberOfTuples() != textureCount)
+    {
+      vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
+                                     << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
+                                     << (association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? " points." : " cells."));
       return 0;
     }
     for (vtkIdType i = 0; i < texture->GetNumberOfTuples(); ++i)

@@ -357,6 +357,19 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   {
     return report.fail(cat("coarse samples ", options.coarseSamples, " < 2: both ends need a sample"));
   }
+  // Every sample is a blend and a solve: an absurd count would hang the filter (and the coarse
+  // grid would allocate it).
+  constexpr int maxSamples = 100000;
+  const bool brute = options.solver == AngleSolver::BruteForce;
+  if ((brute ? options.bruteForceSamples : options.coarseSamples) > maxSamples)
+  {
+    return report.fail(cat(brute ? "brute-force samples " : "coarse samples ",
+      brute ? options.bruteForceSamples : options.coarseSamples,
+      " > ",
+      maxSamples,
+      ": too many (each sample is one solve); use at most ",
+      maxSamples));
+  }
   if (!(std::isfinite(options.tolerance) && options.tolerance > 0.0))
   {
     return report.fail(cat("angle tolerance ", options.tolerance, " is not a finite number > 0"));

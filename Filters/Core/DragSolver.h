@@ -63,8 +63,8 @@ struct DragOptions
   Eigen::Vector4d functional = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
   AngleSolver solver = AngleSolver::Parabolic;
   double angleMin = -M_PI, angleMax = M_PI; ///< radians, angleMin < angleMax; not periodic
-  int bruteForceSamples = 360;              ///< >= 2 (BruteForce)
-  int coarseSamples = 13;                   ///< >= 2 (bracketing grid of BinarySearch and Parabolic)
+  int bruteForceSamples = 360;              ///< 2 to 100000 (BruteForce)
+  int coarseSamples = 13;                   ///< 2 to 100000 (bracketing grid of BinarySearch and Parabolic)
   /// Radians: BinarySearch stops when its bracket is narrower, Parabolic (Brent) when the
   /// minimum is located to about this width, Free when a step is shorter.
   double tolerance = 1e-3;

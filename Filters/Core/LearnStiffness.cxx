@@ -238,6 +238,13 @@ Report StiffnessLearner::begin(const Points& V,
   const int n = static_cast<int>(V.rows());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
+  for (int p = 0; p < n; ++p) // unused points too: the output copies them
+  {
+    if (!V.row(p).allFinite())
+    {
+      return report.fail(Cat("reference point ", p, " is not finite ", PointText(V.row(p))));
+    }
+  }
   for (Eigen::Index f = 0; f < F.rows(); ++f)
   {
     for (int c = 0; c < 3; ++c)
@@ -257,6 +264,13 @@ Report StiffnessLearner::begin(const Points& V,
     }
   }
   const double diagonal2 = (hi - lo).squaredNorm();
+  if (F.rows() > 0 && !((hi - lo).stableNorm() >= 1e-50 && (hi - lo).stableNorm() <= 1e50))
+  {
+    return report.fail(Cat("the reference mesh's size (bounding-box diagonal ",
+      (hi - lo).stableNorm(),
+      ") is outside 1e-50 to 1e50, where squared lengths overflow or underflow double precision: scale the "
+      "coordinates (e.g. with a Transform filter)"));
+  }
   std::vector<Eigen::Matrix3d> inverse(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
   {

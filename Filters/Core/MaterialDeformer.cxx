@@ -172,14 +172,51 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   {
     return report.fail("internal error: problem arrays have inconsistent sizes");
   }
-  for (int f = 0; f < m; ++f)
+  // Every point, used by a triangle or not: the output copies the unused ones.
+  for (int p = 0; p < n; ++p)
   {
-    for (int c = 0; c < 3; ++c)
+    if (!P.rest.row(p).allFinite())
     {
-      if (!P.rest.row(P.faces(f, c)).allFinite())
+      return report.fail(cat("point ",
+        p,
+        " is not finite (",
+        P.rest(p, 0),
+        " ",
+        P.rest(p, 1),
+        " ",
+        P.rest(p, 2),
+        "): fix or remove it (every output point must be finite)"));
+    }
+  }
+  {
+    // Lengths are squared (areas, the normal matrix) and cubed (volumes): a mesh far outside
+    // unit scale overflows or underflows double precision silently.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+    for (int f = 0; f < m; ++f)
+    {
+      for (int c = 0; c < 3; ++c)
       {
-        return report.fail(cat("point ", P.faces(f, c), " has a non-finite coordinate"));
+        lo = lo.cwiseMin(P.rest.row(P.faces(f, c)).transpose());
+        hi = hi.cwiseMax(P.rest.row(P.faces(f, c)).transpose());
       }
+    }
+    const double diagonal = (hi - lo).stableNorm();
+    if (diagonal == 0.0)
+    {
+      return report.fail(cat("all the triangles' points coincide (at ",
+        lo[0],
+        " ",
+        lo[1],
+        " ",
+        lo[2],
+        "), e.g. a small mesh far from the origin lost in rounding: nothing to deform"));
+    }
+    if (!(diagonal >= 1e-50 && diagonal <= 1e50))
+    {
+      return report.fail(cat("the mesh's size (bounding-box diagonal ",
+        diagonal,
+        ") is outside 1e-50 to 1e50, where squared and cubed lengths overflow or underflow double "
+        "precision: scale the coordinates (e.g. with a Transform filter)"));
     }
   }
   if (Eigen::Index bad = first_invalid_stiffness(P.shear.array()); bad >= 0)
@@ -679,7 +716,30 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
     }
     if (!this->Solver.factorize(L))
     {
-      return report.fail("position system: " + this->Solver.error());
+      // Name the likely culprit: the thinnest face (height / longest edge), whose stiffness
+      // grows like 1 / height^2.
+      double thinnest = INFINITY;
+      int thinFace = -1;
+      for (const int f : this->EnergyFace)
+      {
+        const Eigen::Vector3d a = P.rest.row(P.faces(f, 0)), b = P.rest.row(P.faces(f, 1)),
+                              c = P.rest.row(P.faces(f, 2));
+        const double longest2 = std::max({ (b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm() });
+        const double ratio = (b - a).cross(c - a).norm() / longest2; // height / longest edge
+        if (ratio < thinnest)
+        {
+          thinnest = ratio;
+          thinFace = f;
+        }
+      }
+      return report.fail("position system: " + this->Solver.error() +
+                         (thinFace >= 0 && thinnest < 1e-6
+                             ? cat("; the thinnest face is cell ",
+                                 label(thinFace),
+                                 " (height / longest edge ",
+                                 thinnest,
+                                 "): needle faces make the system too ill-conditioned, collapse or remove them")
+                             : std::string()));
     }
     L = SparseMatrix(); // the factor has its own copy
   }

@@ -12,9 +12,15 @@ std::string validate_transform(const AnchorTransform& t)
   {
     why << "axis/angle is not finite";
   }
-  else if (t.axis.norm() == 0.0 && t.angleDegrees != 0.0)
+  else if (t.axis.stableNorm() == 0.0 && t.angleDegrees != 0.0)
   {
     why << "rotation axis is zero (with angle " << t.angleDegrees << " degrees)";
+  }
+  else if (std::abs(t.angleDegrees) > 1e15)
+  {
+    // Beyond 1e15 degrees one double step of the angle is more than 0.1 degree, and the
+    // rotation vector's square overflows long before the blend would notice.
+    why << "angle " << t.angleDegrees << " degrees is too large (|angle| must be <= 1e15)";
   }
   else if (!(std::isfinite(t.scale) && t.scale > 0.0))
   {
@@ -31,10 +37,15 @@ LogTransform log_transform(const AnchorTransform& t)
 {
   LogTransform l;
   l.logScale = std::log(t.scale);
-  const double n = t.axis.norm();
+  double n = t.axis.norm();
+  if (n == 0.0 || !std::isfinite(n))
+  {
+    n = t.axis.stableNorm(); // a tiny or huge axis whose squared norm under- or overflows
+  }
   if (n > 0.0)
   {
-    l.rotationVector = (t.angleDegrees * M_PI / 180.0 / n) * t.axis;
+    // Normalize first: angle / n overflows for a tiny (denormal) axis.
+    l.rotationVector = (t.angleDegrees * M_PI / 180.0) * (t.axis / n);
   }
   return l;
 }
