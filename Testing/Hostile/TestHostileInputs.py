@@ -99,11 +99,11 @@ CASES = [
     ("md_needle_face_mild", MD, "needle_mild.vtp", {"sel": sel(ENDS), "props": BEND}, ("ok", [])),
     ("md_sliver_face", MD, "sliver.vtp", {"sel": sel(ENDS), "props": BEND},
      ("error", ["point 108 is free but all its faces are degenerate"])),
-    ("md_nan_point", MD, "nan_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 5", "not finite"])),
-    ("md_inf_point", MD, "inf_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 7", "not finite"])),
-    ("md_nan_unused_point", MD, "nan_unused_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 108", "not finite"])),
+    ("md_nan_point", MD, "nan_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 5", "non-finite coordinate"])),
+    ("md_inf_point", MD, "inf_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 7", "non-finite coordinate"])),
+    ("md_nan_unused_point", MD, "nan_unused_point.vtp", {"sel": sel(ENDS)}, ("error", ["point 108", "non-finite coordinate"])),
     ("md_nan_vertex_cell_point", MD, "nan_vertex_cell.vtp", {"sel": sel(ENDS)},
-     ("error", ["point 108", "not finite"])),
+     ("error", ["point 108", "non-finite coordinate"])),
     ("md_huge_1e30", MD, "huge_1e30.vtp", {"sel": sel(ENDS), "props": BEND}, ("ok", [])),
     ("md_huge_1e30_anchor_ids_scale", MD, "huge_1e30.vtp",
      {"props": {"AnchorIdArray": "AnchorEnds", "PinnedAnchors": [0, 1], "AnchorScales": [1, 1e12],
@@ -246,6 +246,13 @@ CASES = [
     ("drag_huge_mesh", MD, "huge_1e30.vtp", {"sel": sel(ENDS), "props": {"DragAnchor": 1, "PinnedAnchors": [0],
                                                                          "TargetPosition": [3e30, 0, 6e30]}}, ("ok", [])),
 
+    ("drag_huge_mesh_all_functionals", MD, "huge_1e30.vtp",
+     {"sel": sel(ENDS), "props": {"DragAnchor": 1, "PinnedAnchors": [0], "TargetPosition": [3e30, 0, 6e30],
+                                  "Functional": [1, 1, 1, 1], "AngleSolver": "BinarySearch"}}, ("ok", [])),
+    ("drag_brute_force_max_samples", MD, TUBE,
+     {"sel": sel(ENDS), "props": dict(DRAG, AngleSolver="BruteForce", BruteForceSamples=2000, AngleRange=[-1e6, 1e6])},
+     ("ok", [])),
+
     # ---- AnisotropicDeform: per-axis arrays and AxesFrame
     ("ad_x_2_components", AD, TUBE, {"sel": sel(ENDS), "props": {"BendingStiffnessX": ["CELLS", "Vec2"]}},
      ("error", ["BendingStiffnessX array 'Vec2' (cell data) has 2 components"])),
@@ -277,6 +284,11 @@ CASES = [
     ("ad_huge_1e30", AD, "huge_1e30.vtp", {"sel": sel(ENDS), "props": dict(BEND, AxesFromPrincipalAxes=1)}, ("ok", None)),
     ("ad_angle_1e6", AD, TUBE, {"sel": sel(ENDS), "props": {"PinnedAnchors": [0], "AnchorRotations": [0, 0, 1, 0, 1, 1, 0, 1e6],
                                                              "BendingStiffnessX": ["CELLS", "Int"]}}, ("ok", [])),
+    ("ad_scale_1e-12", AD, TUBE, {"sel": sel(ENDS), "props": {"PinnedAnchors": [0], "AnchorScales": [1, 1e-12],
+                                                               "BendingStiffnessXYZ": ["POINTS", "PVec3"]}}, ("ok", [])),
+    ("ad_scale_1e12_pinned", AD, TUBE, {"sel": sel(ENDS), "props": {"PinnedAnchors": [0, 1], "AnchorScales": [1, 1e12],
+                                                                     "AnchorRotations": [0, 0, 1, 0, 1, 1, 1, 1e6]}},
+     ("ok", [])),
     ("ad_quads_per_axis", AD, "quads.vtp", {"sel": sel(list(range(12)) + list(range(84, 96))), "props": BEND},
      ("ok", ["96 non-triangle cells"])),
     ("ad_nonmanifold_vertex", AD, "nonmanifold_vertex.vtp", {"sel": sel([0, 1, 16, 17]), "props": dict(BEND, AxesFromPrincipalAxes=1)},
@@ -367,9 +379,15 @@ CASES = [
     ("ps_falloff_two_components", PS, "two_components.vtp", {"sel": sel(RING0), "props": {"ArrayName": "New", "Falloff": 100.0}},
      ("ok", [])),
     ("ps_falloff_needle", PS, "needle.vtp", {"sel": sel(RING0), "props": {"ArrayName": "New", "Falloff": 3.0}}, ("ok", [])),
+    ("ps_falloff_huge_1e30", PS, "huge_1e30.vtp", {"sel": sel(RING0), "props": {"ArrayName": "New", "Falloff": 3e30,
+                                                                                 "FalloffBlend": "Geometric"}}, ("ok", [])),
     ("ps_falloff_huge_1e200", PS, "huge_1e200.vtp", {"sel": sel(RING0), "props": {"ArrayName": "New", "Falloff": 1e200}},
      ("ok", None)),
     ("ps_point_id_beyond_points", PS, "bad_connectivity.vtk", {}, ("error", ["Cell 192 uses point 113 beyond the 108 points"])),
+
+    # ---- the supervision itself: a case that hangs and one that crashes must be caught as such
+    ("selftest_hang", PS, {"gen": "hang"}, {"timeout": 5}, ("hang", None)),
+    ("selftest_crash", PS, {"gen": "crash"}, {}, ("crash", None)),
 ]
 
 
@@ -428,6 +446,10 @@ a.SetNumberOfTuples(inp.GetNumberOfCells())
 a.Fill(1.0)
 out.GetCellData().AddArray(a)
 """
+            return pf
+        if kind in ("hang", "crash"):
+            pf = ProgrammableFilter(Input=reader(TUBE))
+            pf.Script = "import time\nwhile True: time.sleep(0.1)" if kind == "hang" else "import os\nos.abort()"
             return pf
         raise ValueError(kind)
 
@@ -547,6 +569,14 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
+def timeout_of(name):
+    return dict((c[0], c[3]) for c in CASES)[name].get("timeout", CASE_TIMEOUT)
+
+
+def expected_of(name):
+    return dict((c[0], c[4]) for c in CASES)[name][0]
+
+
 def parent(plugin, names):
     pvpython = os.environ.get("HOSTILE_PVPYTHON") or shutil.which("pvpython")
     if not pvpython:
@@ -562,14 +592,15 @@ def parent(plugin, names):
         lines = queue.Queue()
         stderr_tail = collections.deque(maxlen=40)
 
-        def pump_out(stream=proc.stdout):
+        # (the queues are bound now: a killed child's reader must not feed the next round's queue)
+        def pump_out(stream=proc.stdout, sink=lines):
             for line in stream:
-                lines.put(line)
-            lines.put(None)
+                sink.put(line)
+            sink.put(None)
 
-        def pump_err(stream=proc.stderr):
+        def pump_err(stream=proc.stderr, sink=stderr_tail):
             for line in stream:
-                stderr_tail.append(line)
+                sink.append(line)
 
         threading.Thread(target=pump_out, daemon=True).start()
         threading.Thread(target=pump_err, daemon=True).start()
@@ -577,7 +608,7 @@ def parent(plugin, names):
         current, started = None, time.time()
         startup = 120.0  # pvpython start and plugin load, on a loaded machine
         while True:
-            limit = (CASE_TIMEOUT if current else startup) - (time.time() - started)
+            limit = (timeout_of(current) if current else startup) - (time.time() - started)
             try:
                 line = lines.get(timeout=max(limit, 0.01))
             except queue.Empty:
@@ -587,14 +618,15 @@ def parent(plugin, names):
                     print("FAIL: the child pvpython did not start in time")
                     return 1
                 results[current] = {"name": current, "filter": dict((c[0], c[1]) for c in CASES)[current],
-                                    "outcome": "HANG", "passed": False, "seconds": CASE_TIMEOUT,
-                                    "problems": [f"no result after {CASE_TIMEOUT} s"], "text": ""}
+                                    "outcome": "HANG", "passed": expected_of(current) == "hang",
+                                    "seconds": timeout_of(current),
+                                    "problems": [f"no result after {timeout_of(current)} s"], "text": ""}
                 break
             if line is None:  # the child's stdout closed: it ended
                 proc.wait()
                 if current is not None:
                     results[current] = {"name": current, "filter": dict((c[0], c[1]) for c in CASES)[current],
-                                        "outcome": "CRASH", "passed": False,
+                                        "outcome": "CRASH", "passed": expected_of(current) == "crash",
                                         "seconds": round(time.time() - started, 3),
                                         "problems": [f"the process died (exit code {proc.returncode})"],
                                         "text": "".join(list(stderr_tail)[-8:])}
@@ -629,7 +661,9 @@ def parent(plugin, names):
         for error, message in sorted(events, key=lambda e: not e[0]):
             if message:
                 return message[:120]
-        return text.strip().splitlines()[-1][:120] if text.strip() else ""
+        import re
+        text = re.sub(r"\x1b\[[0-9;]*m", "", text).strip()
+        return text.splitlines()[-1][:120] if text else ""
 
     print()
     print(f"{'case':38} {'filter':18} {'outcome':8} {'time':>7}  message")
