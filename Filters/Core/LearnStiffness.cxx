@@ -294,6 +294,7 @@ Report StiffnessLearner::begin(const Points& V,
   }
   this->Options = options;
   this->F = F;
+  this->FaceLabel = faceLabel;
   this->NumPoints = n;
   this->Duals = dual_edges(F, n);
   this->FrameInverse = std::move(inverse);
@@ -365,6 +366,20 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
         shear[f] = (S - Eigen::Matrix3d::Identity()).squaredNorm();
       }
     });
+  // A non-finite gradient (a pose scaled far beyond the reference) would be dropped silently by
+  // the max over poses below (std::max ignores NaN).
+  for (Eigen::Index f = 0; f < m; ++f)
+  {
+    if (!std::isfinite(shear[f]) || !this->Q[f].allFinite())
+    {
+      return report.fail(Cat(poseName,
+        ": the deformation of cell ",
+        this->FaceLabel.size() == static_cast<size_t>(m) ? this->FaceLabel[f] : static_cast<long long>(f),
+        " overflows double precision (shear ",
+        shear[f],
+        "); the pose may be scaled far from the reference"));
+    }
+  }
   if (progress && !progress(0.6))
   {
     report.aborted = true;

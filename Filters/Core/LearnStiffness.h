@@ -124,6 +124,7 @@ private:
   int NumPoints = 0;
   int NumPoses = 0;
   Faces F;
+  std::vector<long long> FaceLabel; ///< begin()'s faceLabel (messages)
   std::vector<DualEdge> Duals;
   std::vector<Eigen::Matrix3d> FrameInverse; ///< #F, V_i⁻¹ of the reference
   std::vector<Eigen::Matrix3d> Q;            ///< #F, the current pose's rotations (scratch)

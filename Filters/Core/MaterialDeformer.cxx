@@ -179,7 +179,7 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     {
       return report.fail(cat("point ",
         p,
-        " is not finite (",
+        " has a non-finite coordinate (",
         P.rest(p, 0),
         " ",
         P.rest(p, 1),

@@ -102,6 +102,15 @@ def write(name, pd):
     w.SetInputData(pd)
     if not w.Write():
         raise RuntimeError(f"could not write {path}")
+    if name.endswith(".vtp"):
+        # The writer stores the arrays' cached norm ranges as information keys; an inf there
+        # (the norm of 1e200 coordinates) makes the reader complain. They are optional: drop them.
+        import re
+        with open(path, "rb") as f:
+            text = f.read()
+        text = re.sub(rb'\s*<InformationKey name="L2_NORM(_FINITE)?_RANGE"[\s\S]*?</InformationKey>', b"", text)
+        with open(path, "wb") as f:
+            f.write(text)
     print("wrote", path, pd.GetNumberOfPoints(), "points", pd.GetNumberOfCells(), "cells")
 
 
@@ -304,6 +313,7 @@ def main():
         write(f"pose_nan_{s}.vtp", mesh(Pn, F))
     write("pose_huge.vtp", mesh(poses[1] * 1e200, F))
     write("pose_quads.vtp", mesh(poses[1], Q))
+    write("pose_scaled_1e12.vtp", mesh(poses[1] * 1e12, F))
 
 
 if __name__ == "__main__":
