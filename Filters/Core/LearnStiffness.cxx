@@ -238,6 +238,13 @@ Report StiffnessLearner::begin(const Points& V,
   const int n = static_cast<int>(V.rows());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
+  for (int p = 0; p < n; ++p) // unused points too: the output copies them
+  {
+    if (!V.row(p).allFinite())
+    {
+      return report.fail(Cat("reference point ", p, " is not finite ", PointText(V.row(p))));
+    }
+  }
   for (Eigen::Index f = 0; f < F.rows(); ++f)
   {
     for (int c = 0; c < 3; ++c)
@@ -257,6 +264,13 @@ Report StiffnessLearner::begin(const Points& V,
     }
   }
   const double diagonal2 = (hi - lo).squaredNorm();
+  if (F.rows() > 0 && !((hi - lo).stableNorm() >= 1e-50 && (hi - lo).stableNorm() <= 1e50))
+  {
+    return report.fail(Cat("the reference mesh's size (bounding-box diagonal ",
+      (hi - lo).stableNorm(),
+      ") is outside 1e-50 to 1e50, where squared lengths overflow or underflow double precision: scale the "
+      "coordinates (e.g. with a Transform filter)"));
+  }
   std::vector<Eigen::Matrix3d> inverse(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
   {
@@ -280,6 +294,7 @@ Report StiffnessLearner::begin(const Points& V,
   }
   this->Options = options;
   this->F = F;
+  this->FaceLabel = faceLabel;
   this->NumPoints = n;
   this->Duals = dual_edges(F, n);
   this->FrameInverse = std::move(inverse);
@@ -351,6 +366,20 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
         shear[f] = (S - Eigen::Matrix3d::Identity()).squaredNorm();
       }
     });
+  // A non-finite gradient (a pose scaled far beyond the reference) would be dropped silently by
+  // the max over poses below (std::max ignores NaN).
+  for (Eigen::Index f = 0; f < m; ++f)
+  {
+    if (!std::isfinite(shear[f]) || !this->Q[f].allFinite())
+    {
+      return report.fail(Cat(poseName,
+        ": the deformation of cell ",
+        this->FaceLabel.size() == static_cast<size_t>(m) ? this->FaceLabel[f] : static_cast<long long>(f),
+        " overflows double precision (shear ",
+        shear[f],
+        "); the pose may be scaled far from the reference"));
+    }
+  }
   if (progress && !progress(0.6))
   {
     report.aborted = true;
