@@ -20,7 +20,7 @@ plugin = [a for a in sys.argv[1:] if a.endswith(".so")][0]
 mpiexec = os.environ.get("MD_MPIEXEC", "mpiexec")
 pvserver = os.environ.get("MD_PVSERVER", "pvserver")
 s = socket.socket()
-s.bind(("localhost", 0))
+s.bind(("127.0.0.1", 0))  # not "localhost": a minimal system may have no /etc/hosts
 port = s.getsockname()[1]
 s.close()
 # pvpython may have initialised MPI as a singleton: its variables must not reach mpiexec.
@@ -73,7 +73,7 @@ o.PointData.append(1.0 + 9.0 * (X[:, 2] > 0.2), "Bend")
 
 
 try:
-    Connect("localhost", port)
+    Connect("127.0.0.1", port)
     LoadPlugin(plugin, remote=True, ns=globals())
     par = pipeline(True)
     Disconnect()
