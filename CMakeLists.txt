@@ -9,10 +9,83 @@ if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif ()
 option(MATERIALDEFORM_USE_CHOLMOD "Build the CHOLMOD backend of the solver seam (benchmark comparison)" ON)
 
+# Robustness builds (see README, "Sanitizers, valgrind, fuzzing").
+# MATERIALDEFORM_SANITIZE=address-undefined compiles and links this project's own targets (core,
+# filters module, plugin, tests, benchmarks) with ASan + UBSan; ParaView and VTK stay as installed.
+# MATERIALDEFORM_FUZZ=ON (clang only) builds just the core, its gtests and the libFuzzer target
+# Testing/Fuzz, all with ASan + UBSan and fuzzer coverage; ParaView is not needed for it.
+set(MATERIALDEFORM_SANITIZE "OFF" CACHE STRING "Sanitizers for this project's own targets: OFF or address-undefined")
+set_property(CACHE MATERIALDEFORM_SANITIZE PROPERTY STRINGS "OFF" "address-undefined")
+option(MATERIALDEFORM_FUZZ "Build only the core, its tests and the libFuzzer target (clang; implies address-undefined)" OFF)
+if (MATERIALDEFORM_FUZZ)
+  if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MATERIALDEFORM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+      "-DCMAKE_C_COMPILER=clang (packages clang, libclang-rt-14-dev)")
+  endif ()
+  set(MATERIALDEFORM_SANITIZE "address-undefined" CACHE STRING "" FORCE)
+endif ()
+if (MATERIALDEFORM_SANITIZE STREQUAL "address-undefined")
+  set(MATERIALDEFORM_SANITIZE_FLAGS
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Directory scope: every target defined below (all of them ours); imported ParaView/VTK
+  # targets and the find_package try_compiles above are not affected.
+  add_compile_options(${MATERIALDEFORM_SANITIZE_FLAGS})
+  add_link_options(${MATERIALDEFORM_SANITIZE_FLAGS})
+  # pvpython and paraview are not instrumented: loading the instrumented plugin into them needs
+  # the ASan runtime preloaded (it must come first in the library list). Testing/Python uses it.
+  if (CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(_asan_runtime_name "libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so")
+  else ()
+    set(_asan_runtime_name "libasan.so")
+  endif ()
+  execute_process(COMMAND "${CMAKE_CXX_COMPILER}" "-print-file-name=${_asan_runtime_name}"
+    OUTPUT_VARIABLE _asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(MATERIALDEFORM_ASAN_RUNTIME "${_asan_runtime}" REALPATH)
+  if (NOT EXISTS "${MATERIALDEFORM_ASAN_RUNTIME}")
+    message(FATAL_ERROR "MATERIALDEFORM_SANITIZE: the ASan runtime ${_asan_runtime_name} was not found")
+  endif ()
+  message(STATUS "MATERIALDEFORM_SANITIZE: ASan + UBSan on this project's targets; runtime ${MATERIALDEFORM_ASAN_RUNTIME}")
+elseif (NOT MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+  message(FATAL_ERROR "MATERIALDEFORM_SANITIZE must be OFF or address-undefined (it is ${MATERIALDEFORM_SANITIZE})")
+endif ()
+
+# Called at the end of a test directory's CMakeLists: in a sanitized build, sets the
+# sanitizer environment of every test defined there. host = the tests run an uninstrumented
+# program (pvpython, paraview) that loads the instrumented plugin: preload the ASan runtime and
+# switch leak detection off (Python, VTK and Qt keep their allocations to exit by design).
+# Native test executables keep ASan's defaults, leak detection included.
+function (materialdeform_sanitize_tests)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "HOST" "" "TESTS")
+  if (MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+    return ()
+  endif ()
+  set(tests ${arg_TESTS})
+  if (NOT tests)
+    get_property(tests DIRECTORY PROPERTY TESTS)
+  endif ()
+  set(env "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  if (arg_HOST)
+    list(APPEND env "LD_PRELOAD=${MATERIALDEFORM_ASAN_RUNTIME}" "ASAN_OPTIONS=detect_leaks=0")
+  endif ()
+  foreach (test IN LISTS tests)
+    set_property(TEST "${test}" APPEND PROPERTY ENVIRONMENT ${env})
+  endforeach ()
+endfunction ()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(CTest)
+if (MATERIALDEFORM_FUZZ)
+  # Coverage feedback for libFuzzer in the core as well (the target links -fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_subdirectory(Filters/Core)
+  if (BUILD_TESTING)
+    add_subdirectory(Testing/Core)
+    add_subdirectory(Testing/Fuzz)
+  endif ()
+  return()
+endif ()
 find_package(ParaView REQUIRED)
 include(GNUInstallDirs)
-include(CTest)
 set(BUILD_SHARED_LIBS ON) # otherwise the plugin is a static archive
 
 # VTK-free numerical core (its own library, unit-tested and benchmarked on its own).

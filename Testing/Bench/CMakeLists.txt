@@ -7,3 +7,5 @@ add_test(NAME Bench.Smoke COMMAND bench --max-faces 3000 --updates 2)
 # Learning stiffness from poses (cat, 9 poses; linearity in faces and poses).
 add_executable(bench_learn bench_learn.cxx)
 target_link_libraries(bench_learn PRIVATE MaterialDeformCore)
+
+materialdeform_sanitize_tests()

@@ -3,10 +3,34 @@ add_executable(CoreTests
   TestBlendWeights.cxx
   TestDualGraph.cxx
   TestErrors.cxx
+  TestFuzzRegressions.cxx
   TestLearnStiffness.cxx
   TestMaterialDeformer.cxx
   TestReference.cxx
   TestSparseSPDSolver.cxx
   TestStiffness.cxx)
+# TestFuzzRegressions replays the fuzzer's decoder (Testing/Fuzz/FuzzDeformerInput.h) and seeds.
+target_include_directories(CoreTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Fuzz")
+target_compile_definitions(CoreTests PRIVATE
+  "MDFUZZ_CORPUS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/../Fuzz/corpus\"")
 target_link_libraries(CoreTests PRIVATE MaterialDeformCore GTest::gtest GTest::gtest_main)
-gtest_discover_tests(CoreTests TEST_PREFIX "Core.")
+if (MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+  gtest_discover_tests(CoreTests TEST_PREFIX "Core.")
+else ()
+  gtest_discover_tests(CoreTests TEST_PREFIX "Core."
+    PROPERTIES ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif ()
+
+# The whole CoreTests under valgrind memcheck (not in sanitized builds: ASan and valgrind do not
+# mix). Label Valgrind: `ctest -L Valgrind` runs it alone, `ctest -LE Valgrind` skips it.
+# valgrind.supp holds the only suppression needed: glibc's per-thread TLS blocks of threads that
+# are still alive (CHOLMOD's OpenMP pool) or whose stacks glibc caches, reported as "possibly lost".
+find_program(VALGRIND_EXECUTABLE valgrind)
+if (VALGRIND_EXECUTABLE AND MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+  add_test(NAME Core.Valgrind
+    COMMAND "${VALGRIND_EXECUTABLE}" --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect,possible
+            --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=1 --track-origins=yes
+            "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp" --gen-suppressions=all
+            "$<TARGET_FILE:CoreTests>")
+  set_tests_properties(Core.Valgrind PROPERTIES LABELS Valgrind TIMEOUT 1800)
+endif ()

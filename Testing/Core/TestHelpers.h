@@ -70,13 +70,26 @@ inline Eigen::VectorXd random_vector(std::mt19937& rng, Eigen::Index size, doubl
   return v;
 }
 
+/// Three draws in a fixed order, z first, then y, then x. `Eigen::Vector3d(d(rng), d(rng), d(rng))`
+/// leaves the order of the draws to the compiler (gcc draws right to left, clang left to right),
+/// so the tests' random data, and the thresholds measured on it, depended on the compiler; this
+/// is gcc's order, which the measured numbers come from.
+template<typename Draw>
+Eigen::Vector3d draw_zyx(Draw&& draw)
+{
+  const double z = draw();
+  const double y = draw();
+  const double x = draw();
+  return { x, y, z };
+}
+
 inline Eigen::Vector3d random_unit(std::mt19937& rng)
 {
   std::normal_distribution<double> g;
   Eigen::Vector3d v;
   do
   {
-    v = Eigen::Vector3d(g(rng), g(rng), g(rng));
+    v = draw_zyx([&] { return g(rng); });
   } while (v.norm() < 1e-3);
   return v.normalized();
 }
@@ -88,10 +101,11 @@ inline AnchorTransform random_transform(std::mt19937& rng)
   std::uniform_real_distribution<double> angle(-200.0, 200.0), logScale(std::log(0.5), std::log(2.0)), shift(-1.0, 1.0),
     length(0.3, 3.0);
   AnchorTransform t;
-  t.axis = length(rng) * random_unit(rng);
+  const Eigen::Vector3d unit = random_unit(rng); // before the length (see draw_zyx)
+  t.axis = length(rng) * unit;
   t.angleDegrees = angle(rng);
   t.scale = std::exp(logScale(rng));
-  t.translation = Eigen::Vector3d(shift(rng), shift(rng), shift(rng));
+  t.translation = draw_zyx([&] { return shift(rng); });
   return t;
 }
 

@@ -25,7 +25,7 @@ Eigen::Matrix3d random_rotation(std::mt19937& rng, double maxAngle = Pi)
 {
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> u(-maxAngle, maxAngle);
-  Eigen::Vector3d axis(g(rng), g(rng), g(rng));
+  const Eigen::Vector3d axis = mdtest::draw_zyx([&] { return g(rng); });
   return Eigen::AngleAxisd(u(rng), axis.normalized()).toRotationMatrix();
 }
 
@@ -151,12 +151,17 @@ std::vector<Points> finger_poses(const Finger& f,
     {
       double a = angle(rng);
       a += a >= 0 ? 0.2 : -0.2;
-      const Eigen::Vector3d axis =
-        fixedAxes ? jointAxes[k] : Eigen::Vector3d(0.3 * u(rng), u(rng), u(rng)).normalized();
+      Eigen::Vector3d axis = fixedAxes ? jointAxes[k] : mdtest::draw_zyx([&] { return u(rng); });
+      if (!fixedAxes)
+      {
+        axis.x() *= 0.3;
+        axis.normalize();
+      }
       R.emplace_back(a, axis);
     }
     const Eigen::Matrix3d global = fixedAxes ? Eigen::Matrix3d::Identity() : random_rotation(rng);
-    const Eigen::Vector3d shift = fixedAxes ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d shift =
+      fixedAxes ? Eigen::Vector3d::Zero() : mdtest::draw_zyx([&] { return u(rng); });
     poses.push_back(articulate(f, R, global, shift));
   }
   return poses;

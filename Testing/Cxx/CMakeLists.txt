@@ -50,3 +50,5 @@ foreach (name IN LISTS figure_tests)
     FAIL_REGULAR_EXPRESSION "(\n|^)ERROR: |ERR\\|"
     LABELS "MaterialDeform;Figures")
 endforeach ()
+
+materialdeform_sanitize_tests()

@@ -42,3 +42,6 @@ if (PARAVIEW_EXECUTABLE)
   set_tests_properties(MaterialDeform.GUI.LoadPlugin PROPERTIES TIMEOUT 300
     PASS_REGULAR_EXPRESSION "GUI-PLUGIN-OK" FAIL_REGULAR_EXPRESSION "GUI-PLUGIN-FAILED;Aborting;Traceback")
 endif ()
+
+# Sanitized build: pvpython and paraview load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)

@@ -1,0 +1,27 @@
+# libFuzzer target on the core (configured only with MATERIALDEFORM_FUZZ=ON, clang). The core and
+# this target carry fuzzer coverage, ASan and UBSan (top-level CMakeLists).
+set(MATERIALDEFORM_FUZZ_SECONDS 60 CACHE STRING "Fuzz.Deformer: how long the fuzzer runs (s)")
+add_executable(FuzzDeformer FuzzDeformer.cxx)
+target_include_directories(FuzzDeformer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(FuzzDeformer PRIVATE MaterialDeformCore)
+target_compile_options(FuzzDeformer PRIVATE -fsanitize=fuzzer)
+target_link_options(FuzzDeformer PRIVATE -fsanitize=fuzzer)
+
+# The seeds (Testing/Fuzz/corpus, from make_corpus.py) are read only; what the fuzzer adds goes
+# to the build tree, and crash/timeout reproducers to fuzz-artifacts/ (replay one with
+# `FuzzDeformer <file>`, then add its bytes to Testing/Core/TestFuzzRegressions.cxx).
+set(seeds "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
+set(work "${CMAKE_CURRENT_BINARY_DIR}/corpus")
+set(artifacts "${CMAKE_CURRENT_BINARY_DIR}/fuzz-artifacts")
+file(MAKE_DIRECTORY "${work}" "${artifacts}")
+# Bounded run; -timeout: one input may take at most 10 s (a hang is a finding too).
+add_test(NAME Fuzz.Deformer
+  COMMAND FuzzDeformer -max_total_time=${MATERIALDEFORM_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+          -max_len=4096 -print_final_stats=1 "-artifact_prefix=${artifacts}/" "${work}" "${seeds}")
+math(EXPR fuzz_timeout "${MATERIALDEFORM_FUZZ_SECONDS} + 120")
+set_tests_properties(Fuzz.Deformer PROPERTIES LABELS Fuzz TIMEOUT ${fuzz_timeout}
+  ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+# Every seed once (quick; fails if a seed violates the contract).
+add_test(NAME Fuzz.Seeds COMMAND FuzzDeformer -runs=0 "${seeds}")
+set_tests_properties(Fuzz.Seeds PROPERTIES LABELS Fuzz
+  ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
