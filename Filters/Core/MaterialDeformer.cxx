@@ -922,6 +922,20 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
     },
     transforms,
     out);
+  // Valid (finite) transforms can still overflow: a huge translation or scale of a pinned anchor
+  // makes the right-hand side inf and the solve NaN. The points the solve wrote must be finite.
+  for (const std::vector<int>* written : { &this->PinnedPoint, &this->FreePoint })
+  {
+    for (const int p : *written)
+    {
+      if (!out.row(p).allFinite())
+      {
+        return report.fail(cat("the deformed position of point ",
+          p,
+          " is not finite: the transforms overflow double precision (scale or translation too large)"));
+      }
+    }
+  }
   return report;
 }
 } // namespace mdcore

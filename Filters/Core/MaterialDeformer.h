@@ -52,7 +52,8 @@ public:
 
   /// transforms: k anchor transforms (validated). out: #V by 3 deformed positions.
   /// axes: rows are the orthonormal axes the rotations are decomposed in; used only with
-  /// anisotropic bending. Reuses the factorizations; fails only on invalid transforms.
+  /// anisotropic bending. Reuses the factorizations; fails only on invalid transforms, or on
+  /// transforms whose result overflows (a non-finite deformed point; out is then unspecified).
   Report deform(const std::vector<AnchorTransform>& transforms,
     Points& out,
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());

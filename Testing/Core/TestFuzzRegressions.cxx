@@ -83,3 +83,27 @@ TEST(FuzzRegressions, SeedsReachDeform)
   }
   EXPECT_GE(ok, 4);
 }
+
+// Finding 1 (FuzzDeformer, first minutes): a capped tube, three anchors, anchor 0 pinned with
+// translation (0, -DBL_MAX, 0). The transform is valid (finite), but the pinned targets feed
+// -DBL_MAX into the right-hand side and the solve returned NaN positions with an ok report.
+// Fix: MaterialDeformer::deform() checks the points the solve writes and fails, naming the point.
+TEST(FuzzRegressions, HugePinnedTranslationFailsInsteadOfReturningNaN)
+{
+  const std::vector<uint8_t> bytes = bytes_of(
+    "0202020102020406080003020100020e011d0302010000020002000101000202180200020288000200000288880010"
+    "000202008c880000000002008092000000000f920301");
+  EXPECT_EQ(mdfuzz::run_case(bytes), "");
+  mdfuzz::ByteReader in(bytes.data(), bytes.size());
+  const mdcore::TriangleMesh mesh = mdfuzz::decode_mesh(in);
+  const mdcore::DeformProblem problem = mdfuzz::decode_problem(in, mesh);
+  mdcore::MaterialDeformer deformer;
+  ASSERT_TRUE(deformer.prepare(problem).ok);
+  in.below(2);
+  const std::vector<mdcore::AnchorTransform> transforms = mdfuzz::decode_transforms(in, problem.numAnchors);
+  ASSERT_EQ(transforms[0].translation.y(), -std::numeric_limits<double>::max());
+  mdcore::Points out;
+  const mdcore::Report r = deformer.deform(transforms, out, mdfuzz::decode_axes(in));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("is not finite"), std::string::npos) << r.error;
+}

@@ -14,14 +14,18 @@ set(seeds "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 set(work "${CMAKE_CURRENT_BINARY_DIR}/corpus")
 set(artifacts "${CMAKE_CURRENT_BINARY_DIR}/fuzz-artifacts")
 file(MAKE_DIRECTORY "${work}" "${artifacts}")
+# clang's ASan runtime symbolizes its reports with llvm-symbolizer (package llvm-14).
+set(fuzz_env "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+find_program(LLVM_SYMBOLIZER_EXECUTABLE NAMES llvm-symbolizer-14 llvm-symbolizer)
+if (LLVM_SYMBOLIZER_EXECUTABLE)
+  list(APPEND fuzz_env "ASAN_SYMBOLIZER_PATH=${LLVM_SYMBOLIZER_EXECUTABLE}")
+endif ()
 # Bounded run; -timeout: one input may take at most 10 s (a hang is a finding too).
 add_test(NAME Fuzz.Deformer
   COMMAND FuzzDeformer -max_total_time=${MATERIALDEFORM_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
           -max_len=4096 -print_final_stats=1 "-artifact_prefix=${artifacts}/" "${work}" "${seeds}")
 math(EXPR fuzz_timeout "${MATERIALDEFORM_FUZZ_SECONDS} + 120")
-set_tests_properties(Fuzz.Deformer PROPERTIES LABELS Fuzz TIMEOUT ${fuzz_timeout}
-  ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+set_tests_properties(Fuzz.Deformer PROPERTIES LABELS Fuzz TIMEOUT ${fuzz_timeout} ENVIRONMENT "${fuzz_env}")
 # Every seed once (quick; fails if a seed violates the contract).
 add_test(NAME Fuzz.Seeds COMMAND FuzzDeformer -runs=0 "${seeds}")
-set_tests_properties(Fuzz.Seeds PROPERTIES LABELS Fuzz
-  ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+set_tests_properties(Fuzz.Seeds PROPERTIES LABELS Fuzz ENVIRONMENT "${fuzz_env}")
