@@ -50,12 +50,14 @@ elseif (NOT MATERIALDEFORM_SANITIZE STREQUAL "OFF")
 endif ()
 
 # Called at the end of a test directory's CMakeLists: in a sanitized build, sets the
-# sanitizer environment of every test defined there. host = the tests run an uninstrumented
-# program (pvpython, paraview) that loads the instrumented plugin: preload the ASan runtime and
-# switch leak detection off (Python, VTK and Qt keep their allocations to exit by design).
+# sanitizer environment of every test defined there (and MATERIALDEFORM_SANITIZED=1, which
+# timing checks read to skip themselves). HOST: the tests run an uninstrumented program
+# (pvpython, paraview) that loads the instrumented plugin: preload the ASan runtime and switch
+# leak detection off (Python, VTK and Qt keep their allocations to exit by design).
+# PRELOAD <libs>: also preload these (after the ASan runtime, which must come first).
 # Native test executables keep ASan's defaults, leak detection included.
 function (materialdeform_sanitize_tests)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "HOST" "" "TESTS")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "HOST" "" "TESTS;PRELOAD")
   if (MATERIALDEFORM_SANITIZE STREQUAL "OFF")
     return ()
   endif ()
@@ -63,9 +65,16 @@ function (materialdeform_sanitize_tests)
   if (NOT tests)
     get_property(tests DIRECTORY PROPERTY TESTS)
   endif ()
-  set(env "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  set(env "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1" "MATERIALDEFORM_SANITIZED=1")
+  if (arg_HOST OR arg_PRELOAD)
+    list(JOIN arg_PRELOAD ":" preload)
+    if (preload)
+      string(PREPEND preload ":")
+    endif ()
+    list(APPEND env "LD_PRELOAD=${MATERIALDEFORM_ASAN_RUNTIME}${preload}")
+  endif ()
   if (arg_HOST)
-    list(APPEND env "LD_PRELOAD=${MATERIALDEFORM_ASAN_RUNTIME}" "ASAN_OPTIONS=detect_leaks=0")
+    list(APPEND env "ASAN_OPTIONS=detect_leaks=0")
   endif ()
   foreach (test IN LISTS tests)
     set_property(TEST "${test}" APPEND PROPERTY ENVIRONMENT ${env})

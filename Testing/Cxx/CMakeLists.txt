@@ -51,4 +51,16 @@ foreach (name IN LISTS figure_tests)
     LABELS "MaterialDeform;Figures")
 endforeach ()
 
-materialdeform_sanitize_tests()
+# Sanitized build: Mesa unloads its llvmpipe driver (swrast_dri.so) before exit, and LeakSanitizer
+# then reports the blocks only the driver's globals pointed to as leaks (2 x 56 bytes, the same
+# with a bare vtkRenderWindow and none of this project's code). Preloading the driver keeps it
+# mapped, so its globals stay roots: no report, and leak detection stays on for these tests.
+set(mesa_driver)
+if (NOT MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+  find_file(MATERIALDEFORM_MESA_SWRAST swrast_dri.so
+    PATHS "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri" "/usr/lib/dri" NO_DEFAULT_PATH)
+  if (MATERIALDEFORM_MESA_SWRAST)
+    set(mesa_driver PRELOAD "${MATERIALDEFORM_MESA_SWRAST}")
+  endif ()
+endif ()
+materialdeform_sanitize_tests(${mesa_driver})

@@ -73,7 +73,10 @@ for r in range(5):
     learn9.UpdatePipeline()
     runs.append(time.perf_counter() - start)
 print(f"cat, 9 poses: LearnStiffness alone {np.median(runs) * 1000:.0f} ms (median of 5; readers cached)")
-check(np.median(runs) < 1.0, "the filter alone takes well under a second (benchmark target: 200 ms for the core)")
+if os.environ.get("MATERIALDEFORM_SANITIZED"):
+    print("skip the timing check: sanitized build (ASan + UBSan run several times slower)")
+else:
+    check(np.median(runs) < 1.0, "the filter alone takes well under a second (benchmark target: 200 ms for the core)")
 
 # Feed into MaterialDeform directly (the array names it reads): a smoke run with two anchors.
 deform = simple.MaterialDeform(Input=learn, Selection=IDSelectionSource(IDs=[0, 10, 0, 9000], FieldType="CELL"))
