@@ -155,6 +155,14 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   {
     return report.fail("no anchors: select at least one anchor patch");
   }
+  // Sizes first: every message below may name a cell through faceLabel.
+  if (P.shear.size() != m || P.anchorOfFace.size() != m ||
+      static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
+      (!P.region.empty() && static_cast<int>(P.region.size()) != m) ||
+      (!P.faceLabel.empty() && static_cast<int>(P.faceLabel.size()) != m) || static_cast<int>(P.pinned.size()) != k)
+  {
+    return report.fail("internal error: problem arrays have inconsistent sizes");
+  }
   for (int f = 0; f < m; ++f)
   {
     for (int c = 0; c < 3; ++c)
@@ -164,12 +172,6 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
         return report.fail(cat("cell ", label(f), " uses point ", P.faces(f, c), " beyond the ", n, " points"));
       }
     }
-  }
-  if (P.shear.size() != m || P.anchorOfFace.size() != m ||
-      static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
-      (!P.region.empty() && static_cast<int>(P.region.size()) != m) || static_cast<int>(P.pinned.size()) != k)
-  {
-    return report.fail("internal error: problem arrays have inconsistent sizes");
   }
   for (int f = 0; f < m; ++f)
   {

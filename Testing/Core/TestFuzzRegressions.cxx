@@ -107,3 +107,24 @@ TEST(FuzzRegressions, HugePinnedTranslationFailsInsteadOfReturningNaN)
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("is not finite"), std::string::npos) << r.error;
 }
+
+// Finding 2 (ASan heap-buffer-overflow, MaterialDeformer.cxx, prepare's label()): a point soup of
+// 4 faces with 3 face labels and a negative shear stiffness. prepare() checked the sizes of
+// shear, anchors, bending, region and pinned, but not of faceLabel, and the shear message read
+// faceLabel[3] past the end (so did the out-of-range-index message, which came before the size
+// check). Fix: faceLabel's size is checked too, and the size check comes before any message.
+TEST(FuzzRegressions, ShortFaceLabelsAreRejectedNotReadPastTheEnd)
+{
+  const std::vector<uint8_t> bytes = bytes_of(
+    "714e31305f5f6378786162696269763132ffffffffffffffffffffffffffffffffffffffffffffffffffffffff3073695f636c6173"
+    "735f7879700101004d");
+  EXPECT_EQ(mdfuzz::run_case(bytes), "");
+  mdfuzz::ByteReader in(bytes.data(), bytes.size());
+  const mdcore::TriangleMesh mesh = mdfuzz::decode_mesh(in);
+  const mdcore::DeformProblem problem = mdfuzz::decode_problem(in, mesh);
+  ASSERT_EQ(problem.faceLabel.size() + 1, static_cast<size_t>(problem.faces.rows()));
+  mdcore::MaterialDeformer deformer;
+  const mdcore::Report r = deformer.prepare(problem);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("inconsistent sizes"), std::string::npos) << r.error;
+}
