@@ -44,7 +44,8 @@ Report blend_weights(int numFaces,
   const int numFields = static_cast<int>(bendings.size());
   const auto aborted = [&](double fraction) { return progress && !progress(fraction); };
   const auto active = [&](int f) { return activeFace.empty() || activeFace[f] != 0; };
-  const auto label = [&](int f) { return faceLabel.empty() ? static_cast<long long>(f) : faceLabel[f]; };
+  const auto label = [&](int f)
+  { return faceLabel.size() == static_cast<size_t>(numFaces) ? faceLabel[f] : static_cast<long long>(f); };
 
   Weights W = Weights::Zero(numFaces, numAnchors);
   std::vector<int> freeIndex(numFaces, -1);

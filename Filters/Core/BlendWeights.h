@@ -21,6 +21,7 @@ struct BlendSolveCounts
 ///   numAnchors    k >= 1
 ///   activeFace    #F flags (region of interest), or empty for all faces
 ///   faceLabel     #F ids used in messages (e.g. VTK cell ids), or empty for face indices
+///                 (any other size is ignored: messages then use face indices)
 /// Output:
 ///   W             #F by k: row i = omega_i. One-hot on anchor faces, barycentric on free
 ///                 faces, all zero on faces of a component with no anchor (identity), and

@@ -90,9 +90,9 @@ TEST(FuzzRegressions, SeedsReachDeform)
 // Fix: MaterialDeformer::deform() checks the points the solve writes and fails, naming the point.
 TEST(FuzzRegressions, HugePinnedTranslationFailsInsteadOfReturningNaN)
 {
-  const std::vector<uint8_t> bytes = bytes_of(
-    "0202020102020406080003020100020e011d0302010000020002000101000202180200020288000200000288880010"
-    "000202008c880000000002008092000000000f920301");
+  const std::vector<uint8_t> bytes =
+    bytes_of("0202020102020406080003020100020e011d0302010000020002000101000202180200020288000200000288880010"
+             "000202008c880000000002008092000000000f920301");
   EXPECT_EQ(mdfuzz::run_case(bytes), "");
   mdfuzz::ByteReader in(bytes.data(), bytes.size());
   const mdcore::TriangleMesh mesh = mdfuzz::decode_mesh(in);
@@ -127,4 +127,11 @@ TEST(FuzzRegressions, ShortFaceLabelsAreRejectedNotReadPastTheEnd)
   const mdcore::Report r = deformer.prepare(problem);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("inconsistent sizes"), std::string::npos) << r.error;
+  // The same bug, found again by a fuzzer process started before the fix: a mutated torus with
+  // 72 labels for 73 faces.
+  const std::vector<uint8_t> again =
+    bytes_of("ffffffffffffffffbbbbbbbbbbbabbbbbbbbbbbbbbbbbbbbbbbb3bbbbbbbbbbbbbbbbbbbfafafafafa7afafa03fcf1f7"
+             "ff1d1dd91ce2e2e203ff8e8e8e498e8e8e8e8e8effffffbbbbbbbbbbbb03020101020002020100005503020101020002"
+             "0000020001010101019501000101010101010001bbbbbbbb01010101010001016e01010100");
+  EXPECT_EQ(mdfuzz::run_case(again), "");
 }

@@ -160,8 +160,7 @@ std::vector<Points> finger_poses(const Finger& f,
       R.emplace_back(a, axis);
     }
     const Eigen::Matrix3d global = fixedAxes ? Eigen::Matrix3d::Identity() : random_rotation(rng);
-    const Eigen::Vector3d shift =
-      fixedAxes ? Eigen::Vector3d::Zero() : mdtest::draw_zyx([&] { return u(rng); });
+    const Eigen::Vector3d shift = fixedAxes ? Eigen::Vector3d::Zero() : mdtest::draw_zyx([&] { return u(rng); });
     poses.push_back(articulate(f, R, global, shift));
   }
   return poses;

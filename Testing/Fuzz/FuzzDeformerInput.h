@@ -56,11 +56,30 @@ public:
   /// Any double: 24 special values, raw IEEE bits, or a moderate value in [-14, 14).
   double real()
   {
-    static const double special[] = { 0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 1e-300, 1e300, -1e300, 1e-12, 1e12,
-      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::denorm_min(),
-      std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(), 1e-8, 1e8, 1e154, 1e-154, 3.0,
-      10.0, 100.0 };
+    static const double special[] = { 0.0,
+      -0.0,
+      1.0,
+      -1.0,
+      0.5,
+      2.0,
+      1e-300,
+      1e300,
+      -1e300,
+      1e-12,
+      1e12,
+      std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::infinity(),
+      -std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::denorm_min(),
+      std::numeric_limits<double>::max(),
+      std::numeric_limits<double>::lowest(),
+      1e-8,
+      1e8,
+      1e154,
+      1e-154,
+      3.0,
+      10.0,
+      100.0 };
     const uint8_t b = this->byte();
     if (b < 24)
     {
@@ -82,8 +101,14 @@ public:
   /// A stiffness value: mostly in [0.05, 7.8], 1 in 32 from the hazards (0, < 0, NaN, inf, ...).
   double stiffness()
   {
-    static const double hazard[] = { 0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
-      std::numeric_limits<double>::infinity(), 1e-300, 1e300, std::numeric_limits<double>::denorm_min(), -0.0 };
+    static const double hazard[] = { 0.0,
+      -1.0,
+      std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::infinity(),
+      1e-300,
+      1e300,
+      std::numeric_limits<double>::denorm_min(),
+      -0.0 };
     const uint8_t b = this->byte();
     return b < 8 ? hazard[b] : 0.05 + (b - 8) / 32.0;
   }
@@ -200,7 +225,9 @@ inline TriangleMesh decode_mesh(ByteReader& in)
           const int f = in.below(static_cast<int>(std::min<Eigen::Index>(m, 256)));
           const int c = in.below(3);
           const int v = in.byte();
-          mesh.F(f, c) = v < 4 ? far[v] : v < 8 ? static_cast<int>(n) + (v - 4) : v % std::max<int>(1, static_cast<int>(n));
+          mesh.F(f, c) = v < 4   ? far[v]
+                         : v < 8 ? static_cast<int>(n) + (v - 4)
+                                 : v % std::max<int>(1, static_cast<int>(n));
         }
         break;
       case 3: // face f repeats a corner (a, a, b)
