@@ -134,4 +134,11 @@ TEST(FuzzRegressions, ShortFaceLabelsAreRejectedNotReadPastTheEnd)
              "ff1d1dd91ce2e2e203ff8e8e8e498e8e8e8e8e8effffffbbbbbbbbbbbb03020101020002020100005503020101020002"
              "0000020001010101019501000101010101010001bbbbbbbb01010101010001016e01010100");
   EXPECT_EQ(mdfuzz::run_case(again), "");
+  // And by the 60 s CI run of the commit before the fix, within a second: a point soup with an
+  // index past the points and one label too few; the out-of-range-index message read past the end.
+  const std::vector<uint8_t> ci =
+    bytes_of("0406000000000000000200020200020200050002060102030204030102010204050601ffffffff030504060002020202"
+             "0300010203550000400100ff020304050200010102000200000288111111111111111111111111111111111111111111"
+             "1111111111111111111111118800000000000288880000000001");
+  EXPECT_EQ(mdfuzz::run_case(ci), "");
 }
