@@ -156,6 +156,14 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   {
     return report.fail("no anchors: select at least one anchor patch");
   }
+  // Sizes first: every message below may name a cell through faceLabel.
+  if (P.shear.size() != m || P.anchorOfFace.size() != m ||
+      static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
+      (!P.region.empty() && static_cast<int>(P.region.size()) != m) ||
+      (!P.faceLabel.empty() && static_cast<int>(P.faceLabel.size()) != m) || static_cast<int>(P.pinned.size()) != k)
+  {
+    return report.fail("internal error: problem arrays have inconsistent sizes");
+  }
   for (int f = 0; f < m; ++f)
   {
     for (int c = 0; c < 3; ++c)
@@ -165,12 +173,6 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
         return report.fail(cat("cell ", label(f), " uses point ", P.faces(f, c), " beyond the ", n, " points"));
       }
     }
-  }
-  if (P.shear.size() != m || P.anchorOfFace.size() != m ||
-      static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
-      (!P.region.empty() && static_cast<int>(P.region.size()) != m) || static_cast<int>(P.pinned.size()) != k)
-  {
-    return report.fail("internal error: problem arrays have inconsistent sizes");
   }
   // Every point, used by a triangle or not: the output copies the unused ones.
   for (int p = 0; p < n; ++p)
@@ -985,6 +987,20 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
     },
     transforms,
     out);
+  // Valid (finite) transforms can still overflow: a huge translation or scale of a pinned anchor
+  // makes the right-hand side inf and the solve NaN. The points the solve wrote must be finite.
+  for (const std::vector<int>* written : { &this->PinnedPoint, &this->FreePoint })
+  {
+    for (const int p : *written)
+    {
+      if (!out.row(p).allFinite())
+      {
+        return report.fail(cat("the deformed position of point ",
+          p,
+          " is not finite: the transforms overflow double precision (scale or translation too large)"));
+      }
+    }
+  }
   return report;
 }
 } // namespace mdcore

@@ -11,3 +11,5 @@ target_link_libraries(bench_learn PRIVATE MaterialDeformCore)
 # Drag solver (section 5) on the cat: one drag update per solver and functional.
 add_executable(bench_drag bench_drag.cxx)
 target_link_libraries(bench_drag PRIVATE MaterialDeformCore)
+
+materialdeform_sanitize_tests()

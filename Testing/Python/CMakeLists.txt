@@ -54,3 +54,6 @@ if (PARAVIEW_EXECUTABLE)
     ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
     PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
 endif ()
+
+# Sanitized build: pvpython and paraview load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)
