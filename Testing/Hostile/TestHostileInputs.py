@@ -207,7 +207,7 @@ CASES = [
     ("md_scale_1e12_pinned", MD, TUBE, {"sel": sel(ENDS), "props": {"PinnedAnchors": [0, 1], "AnchorScales": [1e-12, 1e12]}},
      ("ok", [])),
     ("md_scale_overflow", MD, "huge_1e30.vtp", {"sel": sel(ENDS), "props": {"PinnedAnchors": [0, 1], "AnchorScales": [1, 1e300]}},
-     ("error", ["non-finite position"])),
+     ("error", ["position of point", "not finite"])),
     ("md_translation_inf", MD, TUBE, {"sel": sel(ENDS), "props": {"PinnedAnchors": [0], "AnchorTranslations": [float("inf"), 0, 0]}},
      ("error", ["anchor 0", "translation is not finite"])),
 
