@@ -8,6 +8,7 @@
 //   bench_drag [--cat PATH] [--repeats N]
 
 #include "DragSolver.h"
+#include "ObjReader.h"
 #include "Shapes.h"
 
 #include <algorithm>
@@ -34,37 +35,6 @@ double median(std::vector<double> v)
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n == 0 ? NAN : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
-/// Minimal OBJ reader: 'v x y z' and 'f a b c' (1-based; 'a/t/n' and 'a//n' forms).
-bool read_obj(const std::string& path, mdcore::TriangleMesh& mesh)
-{
-  std::ifstream in(path);
-  std::vector<double> v;
-  std::vector<int> f;
-  std::string line;
-  while (in && std::getline(in, line))
-  {
-    std::istringstream s(line.size() > 2 ? line.substr(2) : std::string());
-    if (line.rfind("v ", 0) == 0)
-    {
-      double x, y, z;
-      s >> x >> y >> z;
-      v.insert(v.end(), { x, y, z });
-    }
-    else if (line.rfind("f ", 0) == 0)
-    {
-      std::string a, b, c;
-      if (!(s >> a >> b >> c))
-      {
-        return false;
-      }
-      f.insert(f.end(), { std::atoi(a.c_str()) - 1, std::atoi(b.c_str()) - 1, std::atoi(c.c_str()) - 1 });
-    }
-  }
-  mesh.V = Eigen::Map<const mdcore::Points>(v.data(), static_cast<Eigen::Index>(v.size() / 3), 3);
-  mesh.F = Eigen::Map<const mdcore::Faces>(f.data(), static_cast<Eigen::Index>(f.size() / 3), 3);
-  return mesh.V.rows() > 0 && mesh.F.rows() > 0;
 }
 
 /// The `count` faces whose centroids are nearest to `seed` get anchor id `a`.
@@ -127,7 +97,7 @@ int main(int argc, char** argv)
     }
   }
   mdcore::TriangleMesh mesh;
-  if (!read_obj(path, mesh))
+  if (!benchio::read_obj(path, mesh))
   {
     std::printf("cat: SKIPPED (cannot read %s)\n", path.c_str());
     return 0;

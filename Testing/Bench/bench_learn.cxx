@@ -6,6 +6,7 @@
 //   target_link_libraries(bench_learn PRIVATE MaterialDeformCore)
 // Prints one row per case: faces, poses, threads, anisotropic, ms (median and min of the repeats).
 #include "LearnStiffness.h"
+#include "ObjReader.h"
 #include "Shapes.h"
 
 #include <Eigen/Geometry>
@@ -24,46 +25,6 @@
 
 namespace
 {
-/// Minimal OBJ reader: 'v x y z' and 'f a b c' (1-based; 'a/t/n' and 'a//n' forms).
-bool read_obj(const std::string& path, mdcore::TriangleMesh& mesh)
-{
-  std::ifstream in(path);
-  if (!in)
-  {
-    return false;
-  }
-  std::vector<double> v;
-  std::vector<int> f;
-  std::string line;
-  while (std::getline(in, line))
-  {
-    if (line.size() > 2 && line[0] == 'v' && line[1] == ' ')
-    {
-      std::istringstream s(line.substr(2));
-      double x, y, z;
-      s >> x >> y >> z;
-      v.insert(v.end(), { x, y, z });
-    }
-    else if (line.size() > 2 && line[0] == 'f' && line[1] == ' ')
-    {
-      std::istringstream s(line.substr(2));
-      std::string token;
-      int count = 0;
-      while (s >> token && count < 3)
-      {
-        f.push_back(std::atoi(token.c_str()) - 1);
-        ++count;
-      }
-      if (count != 3)
-      {
-        return false;
-      }
-    }
-  }
-  mesh.V = Eigen::Map<const mdcore::Points>(v.data(), static_cast<Eigen::Index>(v.size() / 3), 3);
-  mesh.F = Eigen::Map<const mdcore::Faces>(f.data(), static_cast<Eigen::Index>(f.size() / 3), 3);
-  return mesh.V.rows() > 0 && mesh.F.rows() > 0;
-}
 
 /// Poses of a tube: every ring turned about z by an angle that grows smoothly along the tube,
 /// plus a random rigid motion, so every face has its own rotation.
@@ -173,7 +134,7 @@ int main(int argc, char* argv[])
 
   const std::string cat = data + "/sumner/cat-poses/";
   mdcore::TriangleMesh reference;
-  if (read_obj(cat + "cat-reference.obj", reference))
+  if (benchio::read_obj(cat + "cat-reference.obj", reference))
   {
     std::vector<mdcore::Points> poses;
     for (int s = 1; s <= 9; ++s)
@@ -181,7 +142,7 @@ int main(int argc, char* argv[])
       mdcore::TriangleMesh pose;
       char name[32];
       std::snprintf(name, sizeof(name), "cat-%02d.obj", s);
-      if (!read_obj(cat + name, pose) || pose.V.rows() != reference.V.rows())
+      if (!benchio::read_obj(cat + name, pose) || pose.V.rows() != reference.V.rows())
       {
         std::fprintf(stderr, "cannot read %s%s\n", cat.c_str(), name);
         return 1;
