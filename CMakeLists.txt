@@ -86,6 +86,9 @@ include(CTest)
 if (MATERIALDEFORM_FUZZ)
   # Coverage feedback for libFuzzer in the core as well (the target links -fsanitize=fuzzer).
   add_compile_options(-fsanitize=fuzzer-no-link)
+  # One thread in the core: libFuzzer's coverage then depends on the input only, so the fixed-seed
+  # CI run (Testing/Fuzz) is reproducible.
+  add_compile_definitions(MDCORE_SERIAL)
   add_subdirectory(Filters/Core)
   if (BUILD_TESTING)
     add_subdirectory(Testing/Core)

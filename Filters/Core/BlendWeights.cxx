@@ -161,6 +161,17 @@ Report blend_weights(int numFaces,
   {
     const auto& bending = bendings[static_cast<size_t>(c)];
     const auto fraction = [&](double f) { return (c + f) / numFields; };
+    // The weights do not change when a field is scaled; dividing by its largest value keeps
+    // the Laplacian's row sums finite for stiffness near the largest double.
+    double largest = 0.0;
+    for (size_t d = 0; d < duals.size(); ++d)
+    {
+      if (active(duals[d].face[0]) && active(duals[d].face[1]))
+      {
+        largest = std::max(largest, bending[static_cast<Eigen::Index>(d)]);
+      }
+    }
+    const double unit = largest > 0.0 ? largest : 1.0; // divide: 1 / DBL_MAX is denormal
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
     const auto values = [&](const auto& add)
     {
@@ -173,7 +184,7 @@ Report blend_weights(int numFaces,
           continue;
         }
         const int i0 = unknownOf(f0), i1 = unknownOf(f1);
-        const double w = bending[static_cast<Eigen::Index>(d)];
+        const double w = bending[static_cast<Eigen::Index>(d)] / unit;
         if (i0 >= 0 && i1 >= 0)
         {
           add(i0, i0, w);

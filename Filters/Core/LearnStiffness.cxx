@@ -194,7 +194,12 @@ void parallel_for(Eigen::Index n,
   {
     return;
   }
+#ifdef MDCORE_SERIAL // the fuzz build: one thread, so a run's coverage (and result) is reproducible
+  Eigen::Index workers = 1;
+  (void)threads;
+#else
   Eigen::Index workers = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
+#endif
   workers = std::min<Eigen::Index>(workers, std::max<Eigen::Index>(1, n / std::max<Eigen::Index>(grain, 1)));
   if (workers <= 1)
   {

@@ -46,6 +46,14 @@ SparseMatrix assemble_normal_matrix(const DeformProblem& P,
   {
     gradient->resize(6 * numEnergy);
   }
+  // Positions do not change when psi is scaled (both sides of the normal equations scale);
+  // dividing by the largest value keeps the sums finite for stiffness near the largest double.
+  double largestShear = 0.0;
+  for (const int f : energyFace)
+  {
+    largestShear = std::max(largestShear, P.shear[f]);
+  }
+  const double shearUnit = largestShear > 0.0 ? largestShear : 1.0;
   const auto pairs = [&](const auto& emit)
   {
     for (const int f : energyFace)
@@ -80,7 +88,7 @@ SparseMatrix assemble_normal_matrix(const DeformProblem& P,
         {
           for (int c = 0; c < 3; ++c)
           {
-            (*gradient)[(3 * row + c) * numEnergy + e] = P.shear[f] * pinv(row, c);
+            (*gradient)[(3 * row + c) * numEnergy + e] = P.shear[f] / shearUnit * pinv(row, c);
           }
         }
       }
@@ -88,7 +96,7 @@ SparseMatrix assemble_normal_matrix(const DeformProblem& P,
       B.row(0) = -pinv.row(0) - pinv.row(1);
       B.row(1) = pinv.row(0);
       B.row(2) = pinv.row(1);
-      const Eigen::Matrix3d K = P.shear[f] * (B * B.transpose());
+      const Eigen::Matrix3d K = P.shear[f] / shearUnit * (B * B.transpose());
       for (int r = 0; r < 3; ++r)
       {
         const int ur = unknown[P.faces(f, r)];
@@ -315,7 +323,11 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
     return !aborted;
   };
+#ifdef MDCORE_SERIAL // the fuzz build: one thread, so a run's coverage (and result) is reproducible
+  const bool concurrent = false;
+#else
   const bool concurrent = std::thread::hardware_concurrency() > 1;
+#endif
   BlendSolveCounts weightCounts;
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]()

@@ -142,3 +142,68 @@ TEST(FuzzRegressions, ShortFaceLabelsAreRejectedNotReadPastTheEnd)
              "1111111111111111111111118800000000000288880000000001");
   EXPECT_EQ(mdfuzz::run_case(ci), "");
 }
+
+// Finding 3 (the 60 s CI fuzz run, a contract violation): two triangles, one anchor, bending
+// stiffness DBL_MAX on their shared edge. Valid (finite, > 0), but the Laplacian's diagonal sum
+// overflowed to inf and prepare() returned a weight of -inf with an ok report. Fix: the weight
+// and position systems divide each stiffness field by its largest value (the solutions do not
+// change when a field is scaled).
+TEST(FuzzRegressions, HugeStiffnessGivesFiniteWeights)
+{
+  const std::vector<uint8_t> bytes =
+    bytes_of("00e400fe7800550f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0f0000e3e3e3e3e3e3"
+             "e11c1c1c3d1c1c1c1c02");
+  EXPECT_EQ(mdfuzz::run_case(bytes), "");
+  mdfuzz::ByteReader in(bytes.data(), bytes.size());
+  const mdcore::TriangleMesh mesh = mdfuzz::decode_mesh(in);
+  const mdcore::DeformProblem problem = mdfuzz::decode_problem(in, mesh);
+  ASSERT_EQ(problem.bending.size(), 1);
+  ASSERT_EQ(problem.bending[0], std::numeric_limits<double>::max());
+  mdcore::MaterialDeformer deformer;
+  ASSERT_TRUE(deformer.prepare(problem).ok);
+  // One anchor: its weight is 1 on every face.
+  EXPECT_TRUE(deformer.weights().isApproxToConstant(1.0, 1e-12)) << deformer.weights();
+}
+
+// Scaling every stiffness field by the same factor changes neither weights nor positions, up to
+// the largest doubles (the normalization of finding 3 must not change ordinary results).
+TEST(FuzzRegressions, StiffnessScaleInvariance)
+{
+  const mdcore::TriangleMesh tube = mdcore::make_tube(4.0, Eigen::VectorXd::Constant(11, 1.0), 12, 10, false);
+  mdcore::DeformProblem base;
+  base.rest = tube.V;
+  base.faces = tube.F;
+  base.duals = mdcore::dual_edges(tube.F, static_cast<int>(tube.V.rows()));
+  const Eigen::Index m = tube.F.rows();
+  base.shear = Eigen::VectorXd::LinSpaced(m, 0.2, 3.0);
+  base.bending = Eigen::VectorXd::LinSpaced(static_cast<Eigen::Index>(base.duals.size()), 0.1, 2.0);
+  base.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
+  base.anchorOfFace.head(24).setConstant(0);
+  base.anchorOfFace.tail(24).setConstant(1);
+  base.numAnchors = 2;
+  base.pinned = { 1, 0 };
+  std::vector<mdcore::AnchorTransform> transforms(2);
+  transforms[1].axis = Eigen::Vector3d(1, 0, 0);
+  transforms[1].angleDegrees = 60.0;
+  transforms[1].scale = 1.3;
+  mdcore::Points reference;
+  mdcore::Weights referenceW;
+  for (const double factor : { 1.0, 1e-150, 1e150, 1e300, std::numeric_limits<double>::max() / 4.0 })
+  {
+    mdcore::DeformProblem P = base;
+    P.shear *= factor;
+    P.bending *= factor;
+    mdcore::MaterialDeformer deformer;
+    ASSERT_TRUE(deformer.prepare(P).ok) << factor;
+    mdcore::Points out;
+    ASSERT_TRUE(deformer.deform(transforms, out).ok) << factor;
+    if (factor == 1.0)
+    {
+      reference = out;
+      referenceW = deformer.weights();
+      continue;
+    }
+    EXPECT_LT((deformer.weights() - referenceW).cwiseAbs().maxCoeff(), 1e-12) << factor;
+    EXPECT_LT((out - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff(), 1e-12) << factor;
+  }
+}

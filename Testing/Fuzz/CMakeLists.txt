@@ -1,7 +1,7 @@
 # libFuzzer target on the core (configured only with MATERIALDEFORM_FUZZ=ON, clang). The core and
 # this target carry fuzzer coverage, ASan and UBSan (top-level CMakeLists).
-set(MATERIALDEFORM_FUZZ_SECONDS 60 CACHE STRING "Fuzz.Deformer: how long the fuzzer runs (s)")
-set(MATERIALDEFORM_FUZZ_SEED 1 CACHE STRING "Fuzz.Deformer: libFuzzer seed (fixed: the same inputs on every run)")
+set(MATERIALDEFORM_FUZZ_RUNS 50000 CACHE STRING "Fuzz.Deformer: how many inputs the fuzzer runs (about 60 s here)")
+set(MATERIALDEFORM_FUZZ_SEED 1 CACHE STRING "Fuzz.Deformer: libFuzzer seed")
 add_executable(FuzzDeformer FuzzDeformer.cxx)
 target_include_directories(FuzzDeformer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(FuzzDeformer PRIVATE MaterialDeformCore)
@@ -21,13 +21,20 @@ find_program(LLVM_SYMBOLIZER_EXECUTABLE NAMES llvm-symbolizer-14 llvm-symbolizer
 if (LLVM_SYMBOLIZER_EXECUTABLE)
   list(APPEND fuzz_env "ASAN_SYMBOLIZER_PATH=${LLVM_SYMBOLIZER_EXECUTABLE}")
 endif ()
-# Bounded run; -timeout: one input may take at most 10 s (a hang is a finding too).
+# The CI run is reproducible: a fixed seed, a fixed number of runs, an empty work corpus, the core
+# on one thread (MDCORE_SERIAL), no address space randomization (Eigen's alignment branches give
+# coverage that depends on heap addresses) and no comparison tracing (its dictionary holds
+# pointer values). So a run that passes here passes in CI, and a failure replays. Explore longer
+# and fully randomized by hand (README, "Fuzzing"). -timeout: one input may take at most 10 s
+# (a hang is a finding too).
+find_program(SETARCH_EXECUTABLE setarch REQUIRED)
 add_test(NAME Fuzz.Deformer
-  # -seed: the same inputs on every run, so CI does not turn red at random (explore longer with
-  # FUZZ_SECONDS=600 and another MATERIALDEFORM_FUZZ_SEED).
-  COMMAND FuzzDeformer -seed=${MATERIALDEFORM_FUZZ_SEED} -max_total_time=${MATERIALDEFORM_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
-          -max_len=4096 -print_final_stats=1 "-artifact_prefix=${artifacts}/" "${work}" "${seeds}")
-math(EXPR fuzz_timeout "${MATERIALDEFORM_FUZZ_SECONDS} + 120")
+  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && shift && exec \"$@\"" fuzz "${work}"
+          "${SETARCH_EXECUTABLE}" "${CMAKE_SYSTEM_PROCESSOR}" -R "$<TARGET_FILE:FuzzDeformer>"
+          -seed=${MATERIALDEFORM_FUZZ_SEED} -runs=${MATERIALDEFORM_FUZZ_RUNS} -use_cmp=0 -use_memmem=0
+          -max_total_time=600 -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1
+          "-artifact_prefix=${artifacts}/" "${work}" "${seeds}")
+set(fuzz_timeout 720)
 set_tests_properties(Fuzz.Deformer PROPERTIES LABELS Fuzz TIMEOUT ${fuzz_timeout} ENVIRONMENT "${fuzz_env}")
 # Every seed once (quick; fails if a seed violates the contract).
 add_test(NAME Fuzz.Seeds COMMAND FuzzDeformer -runs=0 "${seeds}")
