@@ -167,6 +167,36 @@ TEST(BlendWeights, ComponentWithoutAnchorGetsZeroRowsAndAWarning)
   }
 }
 
+// The solver's pivot test cannot see singularity at this size (TestSparseSPDSolver); the graph
+// test finds the unanchored component whatever its size: a 12,000-face torus with no anchor next
+// to an anchored box gets zero rows and the warning, and the box's weights stay a partition of 1.
+TEST(BlendWeights, UnanchoredComponentOfAnySize)
+{
+  const TriangleMesh box = make_box(2, 1, 1, 4, 2, 2);
+  const TriangleMesh torus = make_torus(4.0, 1.0, 100, 60);
+  const TriangleMesh both = concatenate(box, torus);
+  const int m = static_cast<int>(both.F.rows());
+  const int first = static_cast<int>(box.F.rows());
+  ASSERT_EQ(m - first, 12000);
+  Eigen::VectorXi anchor = Eigen::VectorXi::Constant(m, -1);
+  anchor.head(first) = anchors_where(box,
+    { [](const Eigen::RowVector3d& x) { return x.x() == 0.0; },
+      [](const Eigen::RowVector3d& x) { return x.x() == 2.0; } });
+  const auto duals = dual_edges(both.F, static_cast<int>(both.V.rows()));
+  std::mt19937 rng(41);
+  const Eigen::VectorXd phi = random_vector(rng, static_cast<Eigen::Index>(duals.size()), 1e-4, 1.0);
+  Weights W;
+  const Report r = blend_weights(m, duals, phi, anchor, 2, {}, {}, W);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.warnings.size(), 1u) << joined(r.warnings);
+  EXPECT_TRUE(contains(r.warnings[0], "12000 faces")) << r.warnings[0];
+  EXPECT_EQ(W.bottomRows(m - first).cwiseAbs().maxCoeff(), 0.0);
+  for (int f = 0; f < first; ++f)
+  {
+    EXPECT_NEAR(W.row(f).sum(), 1.0, 1e-12) << "face " << f;
+  }
+}
+
 TEST(BlendWeights, ScalingAllBendingChangesNothing)
 {
   BoxCase c;
