@@ -16,3 +16,6 @@ foreach (script IN LISTS examples)
             --plugin "$<TARGET_FILE:MaterialDeformation>" --output "${CMAKE_BINARY_DIR}/examples")
   set_tests_properties(MaterialDeform.Example.${figure} PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback")
 endforeach ()
+
+# Sanitized build: pvpython, pvbatch (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)

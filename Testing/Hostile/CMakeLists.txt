@@ -7,3 +7,6 @@ add_test(NAME MaterialDeform.Hostile.Inputs
 set_tests_properties(MaterialDeform.Hostile.Inputs PROPERTIES TIMEOUT 300
   FAIL_REGULAR_EXPRESSION "Traceback"
   ENVIRONMENT "HOSTILE_PVPYTHON=${PVPYTHON_EXECUTABLE};HOSTILE_CASE_TIMEOUT=40")
+
+# Sanitized build: pvpython, pvbatch (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)

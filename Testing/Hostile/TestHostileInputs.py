@@ -567,6 +567,11 @@ out.GetCellData().AddArray(a)
 def limit_memory():
     """A runaway allocation in a case fails that case (bad_alloc: a crash) instead of the machine."""
     import resource
+    if os.environ.get("MATERIALDEFORM_SANITIZED") == "1":
+        # ASan reserves terabytes of address space for its shadow memory, so an address-space
+        # limit stops it at start-up; it reports a runaway allocation itself
+        # (allocation-size-too-big, or out of memory at the RSS limit).
+        return
     limit = int(float(os.environ.get("HOSTILE_MEMORY_GB", "6")) * 2 ** 30)
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 

@@ -35,3 +35,6 @@ if (PVPYTHON_EXECUTABLE AND PVSERVER_EXECUTABLE)
     FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
     ENVIRONMENT "MD_MPIEXEC=${MPIEXEC_EXECUTABLE};MD_PVSERVER=${PVSERVER_EXECUTABLE}")
 endif ()
+
+# Sanitized build: pvpython, pvbatch (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)
