@@ -24,6 +24,7 @@
 
 #include "MaterialDeformer.h"
 #include "Stiffness.h"
+#include "Transforms.h"
 
 #include <algorithm>
 #include <cmath>
@@ -42,6 +43,9 @@ vtkMaterialDeform::vtkMaterialDeform()
   , Parallel(new vtkMaterialDeformParallel::DeformState)
 {
   this->SetNumberOfInputPorts(3);
+  this->AnchorCentroids = vtkSmartPointer<vtkDoubleArray>::New();
+  this->AnchorCentroids->SetNumberOfComponents(3);
+  this->AnchorCentroids->SetName("AnchorCentroids");
   this->SetController(vtkMultiProcessController::GetGlobalController());
   this->SetAnchorIdArray("AnchorId");
   this->SetInputArrayToProcess(ShearArrayIndex, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "None");
@@ -168,6 +172,11 @@ int vtkMaterialDeform::GetNumberOfAnchors() const
   return this->Internal->numAnchors;
 }
 
+vtkDoubleArray* vtkMaterialDeform::GetAnchorCentroids()
+{
+  return this->AnchorCentroids;
+}
+
 int vtkMaterialDeform::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -176,6 +185,7 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   vtkSelection* selection = vtkSelection::GetData(inputVector[1], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   Internals& I = *this->Internal;
+  this->AnchorCentroids->SetNumberOfTuples(0); // filled by Deform once the anchors are known
   if (!input || !output)
   {
     vtkErrorMacro("MaterialDeform needs a vtkPolyData input.");
@@ -230,8 +240,17 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
     { return this->Prepare(mesh, s, in); };
     steps.deform = [this](vtkPolyData* mesh, vtkPolyData* out) { return this->Deform(mesh, out); };
     steps.aborted = [this]() { return this->GetAbortOutput() != 0; };
-    const int result = this->Parallel->Execute(this, this->Controller, input, selection, region, arrays,
-      !I.valid || !(key == I.key), steps, output, I.valid, I.numAnchors);
+    const int result = this->Parallel->Execute(this,
+      this->Controller,
+      input,
+      selection,
+      region,
+      arrays,
+      !I.valid || !(key == I.key),
+      steps,
+      output,
+      I.valid,
+      I.numAnchors);
     if (I.valid)
     {
       I.key = key;
@@ -557,6 +576,12 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
 {
   Internals& I = *this->Internal;
   const int k = I.numAnchors;
+  const std::vector<Eigen::Vector3d>& centroids = I.deformer.anchorCentroids();
+  this->AnchorCentroids->SetNumberOfTuples(static_cast<vtkIdType>(centroids.size()));
+  for (std::size_t a = 0; a < centroids.size(); ++a)
+  {
+    this->AnchorCentroids->SetTypedTuple(static_cast<vtkIdType>(a), centroids[a].data());
+  }
   if (this->GetNumberOfAnchorRotations() > k || this->GetNumberOfAnchorScales() > k ||
       this->GetNumberOfAnchorTranslations() > k)
   {
@@ -602,13 +627,10 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
                     << ").");
       return false;
     }
-    const double toRadians = vtkMath::Pi() / 180.0;
-    const Eigen::AngleAxisd R(Eigen::AngleAxisd(e[2] * toRadians, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(e[0] * toRadians, Eigen::Vector3d::UnitX()) *
-                              Eigen::AngleAxisd(e[1] * toRadians, Eigen::Vector3d::UnitY()));
+    const mdcore::AxisAngleDegrees R = mdcore::axis_angle_from_euler_zxy_degrees(Eigen::Map<const Eigen::Vector3d>(e));
     mdcore::AnchorTransform& t = transforms[this->ActiveAnchor];
-    t.axis = R.axis();
-    t.angleDegrees = R.angle() / toRadians;
+    t.axis = R.axis;
+    t.angleDegrees = R.angleDegrees;
     t.scale = std::cbrt(sc[0] * sc[1] * sc[2]);
     t.translation = Eigen::Map<const Eigen::Vector3d>(this->ActiveAnchorPosition);
   }
@@ -832,6 +854,15 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
      << this->ActiveAnchorScale[2] << "\n";
   os << indent << "ActiveAnchorPosition: " << this->ActiveAnchorPosition[0] << " " << this->ActiveAnchorPosition[1]
      << " " << this->ActiveAnchorPosition[2] << "\n";
+  os << indent << "DragAnchorCentroid: " << this->DragAnchorCentroid[0] << " " << this->DragAnchorCentroid[1] << " "
+     << this->DragAnchorCentroid[2] << "\n";
+  os << indent << "AnchorCentroids:";
+  for (vtkIdType a = 0; a < this->AnchorCentroids->GetNumberOfTuples(); ++a)
+  {
+    const double* c = this->AnchorCentroids->GetTuple3(a);
+    os << " (" << c[0] << " " << c[1] << " " << c[2] << ")";
+  }
+  os << "\n";
   os << indent << "FactorizationCount: " << this->GetFactorizationCount() << "\n";
   os << indent << "NumberOfAnchors: " << this->GetNumberOfAnchors() << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

@@ -42,7 +42,9 @@
 
 #include "vtkMaterialDeformFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
+class vtkDoubleArray;
 class vtkMultiProcessController;
 class vtkSelection;
 namespace vtkMaterialDeformParallel
@@ -212,6 +214,15 @@ public:
   vtkGetVector3Macro(DragAnchorCentroid, double);
 
   /**
+   * The rest centroids of all anchors found by the last execution: 3 components (x, y, z),
+   * one tuple per anchor, in anchor order; empty when the anchors could not be found. The GUI
+   * places the drag handle at entry DragAnchor when the drag anchor changes (the plugin's
+   * pqMaterialDeformBehavior), before the next execution. Entry d equals DragAnchorCentroid
+   * when DragAnchor = d.
+   */
+  vtkDoubleArray* GetAnchorCentroids();
+
+  /**
    * The transforms used by the last execution, per anchor: axis x y z and angle in degrees
    * (4 values), uniform scale (1 value). They are the tables' entries with the active
    * anchor's replaced by the box's (and, for a drag, the solved rotation).
@@ -303,8 +314,9 @@ protected:
   double AngleRange[2] = { -3.141592653589793, 3.141592653589793 };
   int CoarseSamples = 13;
   double DragAnchorCentroid[3] = { 0, 0, 0 };
-  std::vector<double> EffectiveRotations; // 4 per anchor, of the last execution
-  std::vector<double> EffectiveScales;    // 1 per anchor
+  vtkSmartPointer<vtkDoubleArray> AnchorCentroids; // 3 per anchor, of the last execution
+  std::vector<double> EffectiveRotations;          // 4 per anchor, of the last execution
+  std::vector<double> EffectiveScales;             // 1 per anchor
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -167,6 +167,14 @@
         <SimpleDoubleInformationHelper/>
         <Documentation>The drag anchor's rest centroid in the last execution (read-only).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="AnchorCentroids" command="GetAnchorCentroids" information_only="1"
+          si_class="vtkSIDataArrayProperty" number_of_elements="0" number_of_elements_per_command="3"
+          repeat_command="1">
+        <Documentation>
+          The rest centroids of all anchors in the last execution, x y z per anchor (read-only). The GUI
+          starts the drag handle (TargetPosition) at entry DragAnchor.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ActiveAnchor" command="SetActiveAnchor" number_of_elements="1" default_values="-1">
         <IntRangeDomain name="range" min="-1"/>
         <Documentation>

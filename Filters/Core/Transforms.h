@@ -45,4 +45,27 @@ inline Eigen::Matrix3d transform_matrix(const AnchorTransform& t)
 {
   return exp_transform(log_transform(t));
 }
+
+/// A rotation as a unit axis and an angle in degrees (the AnchorRotations table's entry).
+struct AxisAngleDegrees
+{
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double angleDegrees = 0.0;
+};
+
+/// ParaView's box widget orientation (and vtkTransform's GetOrientation): Euler angles in
+/// degrees euler = (rx, ry, rz) applied as RotateZ(rz), RotateX(rx), RotateY(ry), i.e.
+/// R = Rz(rz) Rx(rx) Ry(ry). Returns R.
+Eigen::Matrix3d rotation_from_euler_zxy_degrees(const Eigen::Vector3d& euler);
+
+/// The axis-angle of R = Rz(rz) Rx(rx) Ry(ry) (euler as above): a unit axis and an angle in
+/// [0, 180] degrees; the identity gives axis (0, 0, 1), angle 0. Non-finite input gives
+/// non-finite output.
+AxisAngleDegrees axis_angle_from_euler_zxy_degrees(const Eigen::Vector3d& euler);
+
+/// The inverse: Euler angles (rx, ry, rz) in degrees with Rz(rz) Rx(rx) Ry(ry) equal to the
+/// rotation of `angleDegrees` about `axis` (any length, normalized here; a zero axis means the
+/// identity). rx is in [-90, 90], ry and rz in [-180, 180]. At gimbal lock (rx = +-90, where
+/// only rz + ry or rz - ry is defined) ry is 0 and rz carries the rotation.
+Eigen::Vector3d euler_zxy_degrees_from_axis_angle(const Eigen::Vector3d& axis, double angleDegrees);
 } // namespace mdcore

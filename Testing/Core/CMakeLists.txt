@@ -12,7 +12,8 @@ add_executable(CoreTests
   TestPaintStiffness.cxx
   TestReference.cxx
   TestSparseSPDSolver.cxx
-  TestStiffness.cxx)
+  TestStiffness.cxx
+  TestTransforms.cxx)
 # TestFuzzRegressions replays the fuzzer's decoder (Testing/Fuzz/FuzzDeformerInput.h) and seeds.
 target_include_directories(CoreTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Fuzz")
 target_compile_definitions(CoreTests PRIVATE
