@@ -1,8 +1,26 @@
+# The GUI part (only in a ParaView built with Qt): pqMaterialDeformBehavior, started when the
+# plugin loads in `paraview`; pvpython and pvbatch load the same library and never start it.
+set(_md_ui_interfaces)
+set(_md_ui_sources)
+if (PARAVIEW_USE_QT)
+  find_package(Qt5 REQUIRED COMPONENTS Widgets)
+  set(CMAKE_AUTOMOC ON)
+  paraview_plugin_add_auto_start(
+    CLASS_NAME pqMaterialDeformBehavior
+    INTERFACES _md_ui_interfaces
+    SOURCES _md_ui_sources)
+  list(APPEND _md_ui_sources
+    "${CMAKE_CURRENT_SOURCE_DIR}/pqMaterialDeformBehavior.cxx"
+    "${CMAKE_CURRENT_SOURCE_DIR}/pqMaterialDeformBehavior.h")
+endif ()
+
 paraview_add_plugin(MaterialDeformation
   REQUIRED_ON_SERVER
   VERSION "${PROJECT_VERSION}"
   MODULES MaterialDeform::Filters
   MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+  UI_INTERFACES ${_md_ui_interfaces}
+  SOURCES ${_md_ui_sources}
   # MaterialDeform.xml first: AnisotropicDeform's proxy inherits from MaterialDeform's, and
   # the GUI aborts on a base proxy it has not seen yet.
   SERVER_MANAGER_XML
@@ -10,3 +28,8 @@ paraview_add_plugin(MaterialDeformation
     "${CMAKE_CURRENT_SOURCE_DIR}/../xml/AnisotropicDeform.xml"
     "${CMAKE_CURRENT_SOURCE_DIR}/../xml/LearnStiffness.xml"
     "${CMAKE_CURRENT_SOURCE_DIR}/../xml/PaintStiffness.xml")
+if (PARAVIEW_USE_QT)
+  # The Euler <-> axis-angle conversions of the VTK-free core (the same code as the server's).
+  target_link_libraries(MaterialDeformation PRIVATE MaterialDeformCore)
+  target_include_directories(MaterialDeformation PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+endif ()

@@ -419,11 +419,16 @@ Report DragSolver::solve(MaterialDeformer& deformer,
     {
       return report;
     }
-    report.warnings.push_back(cat("drag: the target ",
-      vec(options.target),
-      " is collinear with the drag anchor's rest centroid and the pinned anchor (or equal to the centroid): "
-      "rotating about the fixed axis ",
-      vec(axis)));
+    // The target on the rest centroid is the handle's neutral position (where the GUI puts it
+    // when a drag starts): no plane to speak of, nothing to warn about.
+    if (options.target != deformer.anchorCentroids()[d])
+    {
+      report.warnings.push_back(cat("drag: the target ",
+        vec(options.target),
+        " is collinear with the drag anchor's rest centroid and the pinned anchor (or equal to the centroid): "
+        "rotating about the fixed axis ",
+        vec(axis)));
+    }
   }
 
   // ---- set-up (rest data once per preparation; buffers reused)

@@ -293,7 +293,7 @@ TEST(DragSolver, TermsMatchTheirDefinitions)
 }
 
 // The Auto axis: n = (p − c) × (g − c) with p where the other pinned anchor is held (its
-// translation counts); the fixed axis with a warning when collinear (including g = c); the
+// translation counts); the fixed axis with a warning when collinear (not when g = c exactly: no drag yet); the
 // mean of the points when no other anchor is pinned.
 TEST(DragSolver, AutoAxisRule)
 {
@@ -320,6 +320,11 @@ TEST(DragSolver, AutoAxisRule)
   EXPECT_TRUE(contains(d.report.warnings[0], "collinear")) << d.report.warnings[0];
   EXPECT_EQ(d.result.axis, Eigen::Vector3d(0, 0, 1));
   std::printf("collinear push by 3: theta %.3f deg about the fixed axis z\n", d.result.angle / Deg);
+  // The target exactly on the rest centroid (the GUI handle's start): the fixed axis, no warning.
+  const Drag neutral = run(bar.deformer, options_for(bar.tip(), DragArea));
+  EXPECT_TRUE(neutral.report.ok);
+  EXPECT_TRUE(neutral.report.warnings.empty());
+  EXPECT_NEAR(neutral.result.angle, 0.0, 1e-9);
 
   // Only the drag anchor pinned: p is the mean of the mesh's points (5, 0.5, 0.5).
   Bar single;
