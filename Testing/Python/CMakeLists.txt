@@ -38,17 +38,19 @@ add_test(NAME MaterialDeform.Python.PluginPath
 set_tests_properties(MaterialDeform.Python.PluginPath PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback"
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:MaterialDeformation>")
 
-# The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb).
+# The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb). --dr
+# (no user settings): a plugin auto-loaded from the user's settings (e.g. another build's) would
+# be used instead of this build's.
 find_program(PARAVIEW_EXECUTABLE paraview)
 if (PARAVIEW_EXECUTABLE)
   add_test(NAME MaterialDeform.GUI.LoadPlugin
-    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
             --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUILoadPlugin.py" --exit)
   set_tests_properties(MaterialDeform.GUI.LoadPlugin PROPERTIES TIMEOUT 300
     PASS_REGULAR_EXPRESSION "GUI-PLUGIN-OK" FAIL_REGULAR_EXPRESSION "GUI-PLUGIN-FAILED;Aborting;Traceback")
   # Drag with the handle widget; the render view with the widget against a baseline image.
   add_test(NAME MaterialDeform.GUI.Drag
-    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
             --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py" --exit)
   set_tests_properties(MaterialDeform.GUI.Drag PROPERTIES TIMEOUT 300
     ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
