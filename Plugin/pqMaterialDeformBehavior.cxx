@@ -119,6 +119,13 @@ private:
     return true;
   }
 
+  /// An anchor index the last execution disproves (anchors known and k beyond them): the
+  /// server reports it; the behaviour leaves everything as is.
+  bool beyondAnchors(int k) const
+  {
+    return !this->Centroids.empty() && 3 * static_cast<std::size_t>(k) >= this->Centroids.size();
+  }
+
   /// AnchorCentroids of the last execution (pulled from the server after each update).
   bool knownCentroid(int anchor, Vec3& c) const
   {
@@ -242,7 +249,7 @@ private:
       return;
     }
     this->ActiveAnchor = k;
-    if (k < 0)
+    if (k < 0 || this->beyondAnchors(k))
     {
       return;
     }
@@ -296,7 +303,7 @@ private:
     vtkSMDoubleVectorProperty* rotation = this->doubles("ActiveAnchorRotation");
     vtkSMDoubleVectorProperty* scale = this->doubles("ActiveAnchorScale");
     vtkSMDoubleVectorProperty* position = this->doubles("ActiveAnchorPosition");
-    if (k < 0 || !rotation || !scale || !position || rotation->GetNumberOfElements() != 3 ||
+    if (k < 0 || this->beyondAnchors(k) || !rotation || !scale || !position || rotation->GetNumberOfElements() != 3 ||
         scale->GetNumberOfElements() != 3 || position->GetNumberOfElements() != 3)
     {
       return;

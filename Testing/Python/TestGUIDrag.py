@@ -179,4 +179,16 @@ if os.path.isfile(baseline):
     check(result == vtkTesting.PASSED, f"the view with the handle widget matches {baseline}")
 else:
     check(False, f"baseline {baseline!r} missing; the new image is {shot}")
+
+# ---- bad indices: the behaviour does nothing (the server reports the error)
+d.DragAnchor = 9
+check(close(d.TargetPosition, target), "DragAnchor beyond the anchors: the handle stays")
+s.Render(view)
+check(close(d.TargetPosition, target), "... also after the (failing) execution")
+d.DragAnchor = 1
+d.ActiveAnchor = 9
+d.ActiveAnchorRotation = [0, 0, 45]
+check(len(d.AnchorRotations) == 0 and len(d.AnchorScales) == 0, "ActiveAnchor beyond the anchors: tables untouched")
+d.ActiveAnchor = -1
+s.Render(view)
 print("GUI-DRAG-" + ("OK" if ok else "FAILED"))
