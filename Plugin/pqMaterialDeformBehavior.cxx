@@ -204,6 +204,10 @@ private:
     }
     this->Proxy->UpdatePropertyInformation(info);
     auto* centroids = vtkSMDoubleVectorProperty::SafeDownCast(info);
+    if (centroids->GetNumberOfElements() == 0)
+    {
+      return; // a failed execution: keep what the last one that found anchors said
+    }
     this->Centroids.assign(centroids->GetElements(), centroids->GetElements() + centroids->GetNumberOfElements());
     const int k = this->intValue("DragAnchor");
     Vec3 c;
@@ -222,20 +226,27 @@ private:
       return;
     }
     // The one-off correction: the execution just done used the old target. Push only
-    // TargetPosition (other unapplied edits stay unapplied) and re-render once the current
-    // render is over.
+    // TargetPosition now (other unapplied edits stay unapplied; an explicit UpdatePipeline uses
+    // it). We are inside vtkSMProxy::PostUpdateData, which clears the representations' dirty
+    // flags after this handler: mark them dirty again once this update is over, then re-render.
     this->PendingDragCorrection = false;
     this->Busy = true;
     this->setTarget(c);
     this->Busy = false;
     this->Proxy->UpdateProperty("TargetPosition");
     QPointer<pqPipelineSource> source = this->Source;
+    vtkSmartPointer<vtkSMProxy> proxy = this->Proxy;
     QTimer::singleShot(0,
       this,
-      [source]()
+      [source, proxy]()
       {
         if (source)
         {
+          // (the source itself is still dirty from the push: MarkDirty on it would stop there)
+          for (unsigned int i = 0; i < proxy->GetNumberOfConsumers(); ++i)
+          {
+            proxy->GetConsumerProxy(i)->MarkDirty(proxy);
+          }
           source->renderAllViews();
         }
       });
@@ -348,7 +359,7 @@ private:
   vtkSmartPointer<vtkSMProxy> Proxy; // keeps the observed properties alive until we detach
   std::vector<vtkSmartPointer<vtkSMProperty>> Observed;
   std::vector<unsigned long> Tags;
-  std::vector<double> Centroids; // AnchorCentroids of the last execution, 3 per anchor
+  std::vector<double> Centroids; // AnchorCentroids of the last execution that found anchors
   int DragAnchor = -1;           // the last DragAnchor value seen
   int ActiveAnchor = -1;         // the last ActiveAnchor value seen
   bool PendingDragCorrection = false;

@@ -55,6 +55,20 @@ if (PARAVIEW_EXECUTABLE)
   set_tests_properties(MaterialDeform.GUI.Drag PROPERTIES TIMEOUT 300
     ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
     PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
+  # The same session, then the properties panel (with the handle widget's group) against a
+  # baseline image: captured by the test-only plugin MaterialDeformGUITesting (Testing/GUI),
+  # which quits the application (no --exit).
+  if (TARGET MaterialDeformGUITesting)
+    add_test(NAME MaterialDeform.GUI.Panel
+      COMMAND "${PARAVIEW_EXECUTABLE}" --dr
+              "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>,$<TARGET_FILE_DIR:MaterialDeformGUITesting>"
+              --plugins=MaterialDeformation,MaterialDeformGUITesting
+              "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py")
+    set_tests_properties(MaterialDeform.GUI.Panel PROPERTIES TIMEOUT 180
+      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary;MATERIALDEFORM_GUI_PANEL_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIPanel.png;MATERIALDEFORM_GUI_PANEL_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
+      PASS_REGULAR_EXPRESSION "GUI-PANEL-OK"
+      FAIL_REGULAR_EXPRESSION "GUI-PANEL-FAILED;GUI-DRAG-FAILED;Aborting;Traceback")
+  endif ()
 endif ()
 
 # Sanitized build: pvpython and paraview load the instrumented plugin (ASan runtime preloaded).

@@ -12,9 +12,10 @@ active (it is not in pvpython). Checks, with measured values:
     RotateY), geometric-mean scale and translation (1e-9), entry 0 is untouched, and the output
     equals that of a filter given only the tables;
 (e) ActiveAnchor = 0 initialises the box from table entry 0, and back to 1 from entry 1;
-then the render view with the handle widget is compared with a baseline image, and the
-pipeline is left for the panel check (TestGUIPanel.xml, played with --test-script).
-Environment: GUI_DRAG_BASELINE (PNG), GUI_DRAG_OUTPUT (directory)."""
+then the render view with the handle widget is compared with a baseline image and, for
+MaterialDeform.GUI.Panel, the properties panel showing the handle's group (Testing/GUI).
+Environment: GUI_DRAG_BASELINE (PNG), GUI_DRAG_OUTPUT (directory), and for the panel
+MATERIALDEFORM_GUI_PANEL_BASELINE / _OUTPUT (read by the MaterialDeformGUITesting plugin)."""
 import math
 import os
 
@@ -79,6 +80,24 @@ check(close(c.TargetPosition, far_centroid), "created with DragAnchor = 1: corre
 s.Delete(c)
 s.Hide(b, view)
 s.Delete(b)
+
+# ---- bad indices: the behaviour does nothing (the server reports the error). On a separate
+# filter, before d: after a failed execution ParaView 5.11 does not re-render the source until
+# it is updated explicitly (the same in pvpython), and switching the active source away and back
+# hides the handle widget (pqInteractivePropertyWidgetAbstract keeps the hidden state).
+e = s.MaterialDeform(Input=strip, Selection=sel, PinnedAnchors=[0])
+e.UpdatePipeline()
+e.DragAnchor = 1
+e.TargetPosition = [8.875, 3.5, 0.0]
+e.DragAnchor = 9
+check(close(e.TargetPosition, [8.875, 3.5, 0.0]), "DragAnchor beyond the anchors: the handle stays")
+e.UpdatePipeline()
+check(close(e.TargetPosition, [8.875, 3.5, 0.0]), "... also after the (failing) execution")
+e.DragAnchor = 1
+e.ActiveAnchor = 9
+e.ActiveAnchorRotation = [0, 0, 45]
+check(len(e.AnchorRotations) == 0 and len(e.AnchorScales) == 0, "ActiveAnchor beyond the anchors: tables untouched")
+s.Delete(e)
 
 # ---- (a) DragAnchor changed after an execution: the handle jumps at once
 d = s.MaterialDeform(Input=strip, Selection=sel, PinnedAnchors=[0])
@@ -180,15 +199,10 @@ if os.path.isfile(baseline):
 else:
     check(False, f"baseline {baseline!r} missing; the new image is {shot}")
 
-# ---- bad indices: the behaviour does nothing (the server reports the error)
-d.DragAnchor = 9
-check(close(d.TargetPosition, target), "DragAnchor beyond the anchors: the handle stays")
-s.Render(view)
-check(close(d.TargetPosition, target), "... also after the (failing) execution")
-d.DragAnchor = 1
-d.ActiveAnchor = 9
-d.ActiveAnchorRotation = [0, 0, 45]
-check(len(d.AnchorRotations) == 0 and len(d.AnchorScales) == 0, "ActiveAnchor beyond the anchors: tables untouched")
-d.ActiveAnchor = -1
-s.Render(view)
 print("GUI-DRAG-" + ("OK" if ok else "FAILED"))
+
+if os.environ.get("MATERIALDEFORM_GUI_PANEL_BASELINE"):
+    # MaterialDeform.GUI.Panel: the test plugin MaterialDeformGUITesting captures the active
+    # source's properties panel (drag group with the handle's TargetPosition) once this script
+    # has returned, compares it with the baseline and quits.
+    sm.ProxyManager().RegisterProxy("materialdeform_gui_testing", "snapshot", strip)
