@@ -55,6 +55,18 @@ if (PARAVIEW_EXECUTABLE)
   set_tests_properties(MaterialDeform.GUI.Drag PROPERTIES TIMEOUT 300
     ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
     PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
+  # The same GUI session connected to a separate pvserver (client/server: AnchorCentroids is
+  # pulled from the server, the corrected TargetPosition pushed to it).
+  find_program(PVSERVER_EXECUTABLE pvserver)
+  if (PVSERVER_EXECUTABLE)
+    add_test(NAME MaterialDeform.GUI.DragClientServer
+      COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/RunGUIClientServer.py" "${PVSERVER_EXECUTABLE}"
+              "${PARAVIEW_EXECUTABLE}" "$<TARGET_FILE_DIR:MaterialDeformation>" "${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py")
+    set_tests_properties(MaterialDeform.GUI.DragClientServer PROPERTIES TIMEOUT 300
+      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary/ClientServer;GUI_DRAG_EXPECT_REMOTE=1"
+      PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
+    file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary/ClientServer")
+  endif ()
   # The same session, then the properties panel (with the handle widget's group) against a
   # baseline image: captured by the test-only plugin MaterialDeformGUITesting (Testing/GUI),
   # which quits the application (no --exit).

@@ -14,7 +14,8 @@ active (it is not in pvpython). Checks, with measured values:
 (e) ActiveAnchor = 0 initialises the box from table entry 0, and back to 1 from entry 1;
 then the render view with the handle widget is compared with a baseline image and, for
 MaterialDeform.GUI.Panel, the properties panel showing the handle's group (Testing/GUI).
-Environment: GUI_DRAG_BASELINE (PNG), GUI_DRAG_OUTPUT (directory), and for the panel
+Environment: GUI_DRAG_BASELINE (PNG), GUI_DRAG_OUTPUT (directory), GUI_DRAG_EXPECT_REMOTE (the
+client/server run checks its session), and for the panel
 MATERIALDEFORM_GUI_PANEL_BASELINE / _OUTPUT (read by the MaterialDeformGUITesting plugin)."""
 import math
 import os
@@ -58,6 +59,10 @@ sel = s.IDSelectionSource(IDs=near + far, FieldType='CELL')
 strip.UpdatePipeline()  # as in the GUI: the input has executed before the filter is made
 centre = [5.0, 0.5, 0.0]   # the input's bounds centre: TargetPosition's BoundsDomain default
 far_centroid = [9.875, 0.5, 0.0]  # anchor 1's rest centroid (mean of its points)
+remote = sm.ActiveConnection.IsRemote()
+print("session:", "client/server" if remote else "builtin")
+if os.environ.get("GUI_DRAG_EXPECT_REMOTE"):
+    check(remote, "connected to a separate pvserver")
 view = s.GetActiveViewOrCreate('RenderView')
 view.ViewSize = [640, 400]
 view.OrientationAxesVisibility = 0
