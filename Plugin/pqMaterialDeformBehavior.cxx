@@ -119,11 +119,12 @@ private:
     return true;
   }
 
-  /// An anchor index the last execution disproves (anchors known and k beyond them): the
-  /// server reports it; the behaviour leaves everything as is.
+  /// An anchor index the behaviour must not act on: beyond the anchors of the last execution
+  /// (the server reports it), or, before any execution, absurdly large (the tables would grow
+  /// to it).
   bool beyondAnchors(int k) const
   {
-    return !this->Centroids.empty() && 3 * static_cast<std::size_t>(k) >= this->Centroids.size();
+    return this->Centroids.empty() ? k >= 100000 : 3 * static_cast<std::size_t>(k) >= this->Centroids.size();
   }
 
   /// AnchorCentroids of the last execution (pulled from the server after each update).

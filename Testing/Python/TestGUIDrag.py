@@ -12,6 +12,7 @@ active (it is not in pvpython). Checks, with measured values:
     RotateY), geometric-mean scale and translation (1e-9), entry 0 is untouched, and the output
     equals that of a filter given only the tables;
 (e) ActiveAnchor = 0 initialises the box from table entry 0, and back to 1 from entry 1;
+also: AnisotropicDeform gets the same handle behaviour, bad indices change nothing;
 then the render view with the handle widget is compared with a baseline image and, for
 MaterialDeform.GUI.Panel, the properties panel showing the handle's group (Testing/GUI).
 Environment: GUI_DRAG_BASELINE (PNG), GUI_DRAG_OUTPUT (directory), GUI_DRAG_EXPECT_REMOTE (the
@@ -103,6 +104,14 @@ e.ActiveAnchor = 9
 e.ActiveAnchorRotation = [0, 0, 45]
 check(len(e.AnchorRotations) == 0 and len(e.AnchorScales) == 0, "ActiveAnchor beyond the anchors: tables untouched")
 s.Delete(e)
+
+# AnisotropicDeform inherits MaterialDeform's properties: the behaviour serves it too.
+an = s.AnisotropicDeform(Input=strip, Selection=sel, PinnedAnchors=[0])
+an.UpdatePipeline()
+an.DragAnchor = 1
+check(close(an.TargetPosition, far_centroid), f"AnisotropicDeform: DragAnchor = 1 puts the target at the centroid "
+      f"{list(an.TargetPosition)}")
+s.Delete(an)
 
 # ---- (a) DragAnchor changed after an execution: the handle jumps at once
 d = s.MaterialDeform(Input=strip, Selection=sel, PinnedAnchors=[0])
