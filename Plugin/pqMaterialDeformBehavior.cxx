@@ -412,6 +412,7 @@ void pqMaterialDeformBehavior::onSourceAdded(pqPipelineSource* source)
 {
   if (source && isDeformProxy(source->getProxy()))
   {
+    this->Trackers.removeAll(nullptr); // trackers of deleted sources (they die with them)
     this->Trackers.push_back(new SourceTracker(source));
   }
 }
