@@ -38,21 +38,49 @@ add_test(NAME MaterialDeform.Python.PluginPath
 set_tests_properties(MaterialDeform.Python.PluginPath PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback"
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:MaterialDeformation>")
 
-# The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb).
+# The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb). --dr
+# (no user settings): a plugin auto-loaded from the user's settings (e.g. another build's) would
+# be used instead of this build's.
 find_program(PARAVIEW_EXECUTABLE paraview)
 if (PARAVIEW_EXECUTABLE)
   add_test(NAME MaterialDeform.GUI.LoadPlugin
-    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
             --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUILoadPlugin.py" --exit)
   set_tests_properties(MaterialDeform.GUI.LoadPlugin PROPERTIES TIMEOUT 300
     PASS_REGULAR_EXPRESSION "GUI-PLUGIN-OK" FAIL_REGULAR_EXPRESSION "GUI-PLUGIN-FAILED;Aborting;Traceback")
   # Drag with the handle widget; the render view with the widget against a baseline image.
   add_test(NAME MaterialDeform.GUI.Drag
-    COMMAND "${PARAVIEW_EXECUTABLE}" "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>"
             --plugins=MaterialDeformation "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py" --exit)
   set_tests_properties(MaterialDeform.GUI.Drag PROPERTIES TIMEOUT 300
     ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
     PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
+  # The same GUI session connected to a separate pvserver (client/server: AnchorCentroids is
+  # pulled from the server, the corrected TargetPosition pushed to it).
+  find_program(PVSERVER_EXECUTABLE pvserver)
+  if (PVSERVER_EXECUTABLE)
+    add_test(NAME MaterialDeform.GUI.DragClientServer
+      COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/RunGUIClientServer.py" "${PVSERVER_EXECUTABLE}"
+              "${PARAVIEW_EXECUTABLE}" "$<TARGET_FILE_DIR:MaterialDeformation>" "${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py")
+    set_tests_properties(MaterialDeform.GUI.DragClientServer PROPERTIES TIMEOUT 300
+      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary/ClientServer;GUI_DRAG_EXPECT_REMOTE=1"
+      PASS_REGULAR_EXPRESSION "GUI-DRAG-OK" FAIL_REGULAR_EXPRESSION "GUI-DRAG-FAILED;Aborting;Traceback")
+    file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary/ClientServer")
+  endif ()
+  # The same session, then the properties panel (with the handle widget's group) against a
+  # baseline image: captured by the test-only plugin MaterialDeformGUITesting (Testing/GUI),
+  # which quits the application (no --exit).
+  if (TARGET MaterialDeformGUITesting)
+    add_test(NAME MaterialDeform.GUI.Panel
+      COMMAND "${PARAVIEW_EXECUTABLE}" --dr
+              "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>,$<TARGET_FILE_DIR:MaterialDeformGUITesting>"
+              --plugins=MaterialDeformation,MaterialDeformGUITesting
+              "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py")
+    set_tests_properties(MaterialDeform.GUI.Panel PROPERTIES TIMEOUT 180
+      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary;MATERIALDEFORM_GUI_PANEL_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIPanel.png;MATERIALDEFORM_GUI_PANEL_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
+      PASS_REGULAR_EXPRESSION "GUI-PANEL-OK"
+      FAIL_REGULAR_EXPRESSION "GUI-PANEL-FAILED;GUI-DRAG-FAILED;Aborting;Traceback")
+  endif ()
 endif ()
 
 # Sanitized build: pvpython and paraview load the instrumented plugin (ASan runtime preloaded).
