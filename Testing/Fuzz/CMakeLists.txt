@@ -24,8 +24,9 @@ endif ()
 # The CI run is reproducible: a fixed seed, a fixed number of runs, an empty work corpus, the core
 # on one thread (MDCORE_SERIAL), no address space randomization (Eigen's alignment branches give
 # coverage that depends on heap addresses) and no comparison tracing (its dictionary holds
-# pointer values). So a run that passes here passes in CI, and a failure replays. Explore longer
-# and fully randomized by hand (README, "Fuzzing"). -timeout: one input may take at most 10 s
+# pointer values). So one build (same sources, compiler and checkout path, which the binary
+# embeds) runs the same inputs every time: a CI failure fails again in a clone at CI's path,
+# and its artifact replays anywhere. Explore longer and fully randomized by hand (README). -timeout: one input may take at most 10 s
 # (a hang is a finding too).
 find_program(SETARCH_EXECUTABLE setarch REQUIRED)
 add_test(NAME Fuzz.Deformer
