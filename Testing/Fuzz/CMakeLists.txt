@@ -24,9 +24,10 @@ endif ()
 # The CI run is reproducible: a fixed seed, a fixed number of runs, an empty work corpus, the core
 # on one thread (MDCORE_SERIAL), no address space randomization (Eigen's alignment branches give
 # coverage that depends on heap addresses) and no comparison tracing (its dictionary holds
-# pointer values). So one build (same sources, compiler and checkout path, which the binary
-# embeds) runs the same inputs every time: a CI failure fails again in a clone at CI's path,
-# and its artifact replays anywhere. Explore longer and fully randomized by hand (README). -timeout: one input may take at most 10 s
+# pointer values). So a clean build of the same sources with the same compiler runs the same
+# inputs every time (two clean clones at different paths gave identical runs): a run that passed
+# in a clean clone passes in CI, a CI failure fails again in one, and its artifact replays
+# anywhere. Explore longer and fully randomized by hand (README). -timeout: one input may take at most 10 s
 # (a hang is a finding too).
 find_program(SETARCH_EXECUTABLE setarch REQUIRED)
 add_test(NAME Fuzz.Deformer
