@@ -75,14 +75,19 @@ namespace
 {
 constexpr double kDegrees = 180.0 / M_PI;
 constexpr double kRadians = M_PI / 180.0;
+
+/// R = Rz Rx Ry as a quaternion (the product of Eigen's AngleAxis is one).
+Eigen::Quaterniond quaternion_from_euler_zxy_degrees(const Eigen::Vector3d& euler)
+{
+  return Eigen::AngleAxisd(euler.z() * kRadians, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(euler.x() * kRadians, Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(euler.y() * kRadians, Eigen::Vector3d::UnitY());
+}
 }
 
 Eigen::Matrix3d rotation_from_euler_zxy_degrees(const Eigen::Vector3d& euler)
 {
-  return (Eigen::AngleAxisd(euler.z() * kRadians, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(euler.x() * kRadians, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(euler.y() * kRadians, Eigen::Vector3d::UnitY()))
-    .toRotationMatrix();
+  return quaternion_from_euler_zxy_degrees(euler).toRotationMatrix();
 }
 
 AxisAngleDegrees axis_angle_from_euler_zxy_degrees(const Eigen::Vector3d& euler)
@@ -94,10 +99,8 @@ AxisAngleDegrees axis_angle_from_euler_zxy_degrees(const Eigen::Vector3d& euler)
     r.angleDegrees = std::numeric_limits<double>::quiet_NaN();
     return r;
   }
-  // Via the quaternion: Eigen's matrix-free path is exact for 180-degree turns too.
-  const Eigen::AngleAxisd aa(Eigen::AngleAxisd(euler.z() * kRadians, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(euler.x() * kRadians, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(euler.y() * kRadians, Eigen::Vector3d::UnitY()));
+  // Via the quaternion, not the matrix: Eigen's matrix-free path is exact for 180-degree turns.
+  const Eigen::AngleAxisd aa(quaternion_from_euler_zxy_degrees(euler));
   if (aa.angle() != 0.0)
   {
     r.axis = aa.axis();
