@@ -104,7 +104,7 @@ bool vtkAnisotropicDeform::ComputeAxes(vtkPolyData*, double axes[9])
     frame = mdcore::principal_axes(problem.rest, problem.faces, &warning);
     if (!warning.empty())
     {
-      vtkWarningMacro("AxesFromPrincipalAxes: " << warning << "; the result may depend on the input's orientation.");
+      this->Warn("AxesFromPrincipalAxes: " + warning + "; the result may depend on the input's orientation.");
     }
   }
   else

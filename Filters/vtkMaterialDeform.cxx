@@ -185,6 +185,7 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   vtkSelection* selection = vtkSelection::GetData(inputVector[1], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   Internals& I = *this->Internal;
+  this->WarningsThisExecution = 0;
   this->AnchorCentroids->SetNumberOfTuples(0); // filled by Deform once the anchors are known
   if (!input || !output)
   {
@@ -219,6 +220,8 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
                : input->GetCellData()->GetAbstractArray(name ? name : ""));
   }
   addArray(key.anchorArray.empty() ? nullptr : input->GetCellData()->GetAbstractArray(key.anchorArray.c_str()));
+  key.merge = this->MergePoints ? this->MergeTolerance : -1.0;
+  key.freeComponents = this->FreeComponents;
   key.pinned = this->Pinned;
   if (this->DragAnchor >= 0)
   {
@@ -285,10 +288,19 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
   vtkLogScopeF(TRACE, "MaterialDeform: prepare");
   I.tris = Triangulate(input);
-  const Triangulation& T = I.tris;
+  WeldPoints(input, this->MergePoints, this->MergeTolerance, I.tris);
+  I.follow.clear();
+  Triangulation& T = I.tris;
   const int m = static_cast<int>(T.faces.rows());
   if (m == 0)
   {
+    if (T.numCollapsed > 0)
+    {
+      vtkErrorMacro("Every triangle of the input has two corners within MergeTolerance of each other ("
+                    << T.numCollapsed
+                    << " triangles): nothing to deform; lower MergeTolerance or turn MergePoints off.");
+      return false;
+    }
     vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
                                                                      << input->GetNumberOfLines()
                                                                      << " lines): nothing to deform.");
@@ -296,28 +308,26 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
   if (T.numTriangulated > 0)
   {
-    vtkWarningMacro(<< T.numTriangulated << " non-triangle cells (the first is cell " << T.firstTriangulated
-                    << ") were triangulated for the solve; the output keeps the input's cells.");
+    this->Warn(Cat(T.numTriangulated,
+      " non-triangle cells (the first is cell ",
+      T.firstTriangulated,
+      ") were triangulated for the solve; the output keeps the input's cells."));
+  }
+  if (T.numCollapsed > 0)
+  {
+    this->Warn(Cat(T.numCollapsed,
+      " triangles have two corners merged by MergePoints (the first in cell ",
+      T.firstCollapsedCell,
+      "): they are left out of the solve and their points move with the vertices they merged into."));
   }
 
   mdcore::DeformProblem problem;
-  const vtkIdType n = input->GetNumberOfPoints();
-  problem.rest.resize(n, 3);
-  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(input->GetPoints()->GetData()))
-  {
-    problem.rest = Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
-  }
-  else
-  {
-    vtkDataArray* data = input->GetPoints()->GetData();
-    for (vtkIdType p = 0; p < n; ++p)
-    {
-      data->GetTuple(p, problem.rest.row(p).data());
-    }
-  }
+  const int n = T.weld.NumberOfVertices();
+  problem.rest = VertexPositions(input->GetPoints(), T.weld);
   problem.faces = T.faces;
-  problem.duals = mdcore::dual_edges(problem.faces, static_cast<int>(n));
+  problem.duals = mdcore::dual_edges(problem.faces, n);
   problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
+  problem.pointLabel.assign(T.weld.firstPoint.begin(), T.weld.firstPoint.end());
   this->UpdateProgress(0.05);
 
   // Point messages, not scopes: a scope left open by an early error return would unbalance
@@ -330,6 +340,8 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   {
     std::vector<char> selected;
     std::vector<int> parent(m);
+    mdcore::IdSample beyondNodes, overlapNodes;
+    std::string firstBeyond, firstOverlapText;
     for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
     {
       std::string error;
@@ -353,7 +365,8 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
       }
       if (!beyond.empty())
       {
-        vtkWarningMacro("Selection node " << node << ": " << beyond << ".");
+        beyondNodes.add(node);
+        firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
       }
       // Edge-connected components of the node's faces, numbered by smallest cell id
       // (triangles are in cell id order, so by smallest triangle index).
@@ -392,10 +405,29 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
       }
       if (overlaps > 0)
       {
-        vtkWarningMacro(<< "Selection node " << node << " overlaps an earlier node in " << overlaps
-                        << " triangles (the first in cell " << T.cellOfTriangle[firstOverlap]
-                        << "): they stay in the earlier anchor.");
+        if (overlapNodes.empty())
+        {
+          firstOverlapText = Cat(overlaps, " triangles (the first in cell ", T.cellOfTriangle[firstOverlap], ")");
+        }
+        overlapNodes.add(node);
       }
+    }
+    if (!beyondNodes.empty())
+    {
+      this->Warn(Cat(beyondNodes.count == 1 ? "Selection node " : "Selection nodes ",
+        beyondNodes.ids(),
+        ": ",
+        firstBeyond,
+        beyondNodes.count == 1 ? "." : " (in the first of them)."));
+    }
+    if (!overlapNodes.empty())
+    {
+      const bool one = overlapNodes.count == 1;
+      this->Warn(Cat(one ? "Selection node " : "Selection nodes ",
+        overlapNodes.ids(),
+        one ? " overlaps an earlier node in " : " overlap earlier nodes, the first of them in ",
+        firstOverlapText,
+        ": they stay in the earlier anchor."));
     }
   }
   else
@@ -475,6 +507,30 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
 
   vtkLogF(TRACE, "%d anchors", k);
+  // ---- components without an anchor (Follow): out of the solve, carried afterwards
+  if (this->FreeComponents == FREE_FOLLOW && k > 0)
+  {
+    mdcore::IdSample followed, stranded;
+    I.follow = SplitFreeComponents(problem, T, followed, stranded);
+    if (!followed.empty())
+    {
+      const bool one = followed.count == 1;
+      this->Warn(Cat(followed.count,
+        one ? " connected component" : " connected components",
+        " without an anchor (the first cell of each: ",
+        followed.ids(),
+        one ? ") follows the anchored surface nearest to it" : ") follow the anchored surface nearest to them",
+        " (FreeComponents = Follow)."));
+    }
+    if (!stranded.empty())
+    {
+      this->Warn(Cat(stranded.count,
+        " connected components without an anchor (the first cell of each: ",
+        stranded.ids(),
+        ") keep their rest positions: no anchored face has a positive area to follow."));
+    }
+  }
+  const int numSolvedFaces = static_cast<int>(T.faces.rows());
   // ---- pinned anchors
   problem.pinned.assign(k, 0);
   if (this->DragAnchor >= k || this->DragAnchor < -1)
@@ -519,11 +575,11 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
   if (!shearArray)
   {
-    problem.shear = Eigen::VectorXd::Ones(m);
+    problem.shear = Eigen::VectorXd::Ones(numSolvedFaces);
   }
   else if (shearAssociation == vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
-    problem.shear = mdcore::shear_from_points(problem.faces, PointValues(shearArray, n, 0));
+    problem.shear = mdcore::shear_from_points(problem.faces, PointValues(shearArray, T, 0));
   }
   else
   {
@@ -559,7 +615,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     });
   for (const std::string& w : report.warnings)
   {
-    vtkWarningMacro(<< w);
+    this->Warn(w);
   }
   if (!report.ok)
   {
@@ -585,10 +641,15 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   if (this->GetNumberOfAnchorRotations() > k || this->GetNumberOfAnchorScales() > k ||
       this->GetNumberOfAnchorTranslations() > k)
   {
-    vtkWarningMacro("More transforms than anchors ("
-                    << this->GetNumberOfAnchorRotations() << " rotations, " << this->GetNumberOfAnchorScales()
-                    << " scales, " << this->GetNumberOfAnchorTranslations() << " translations for " << k
-                    << " anchors): the extra entries are ignored.");
+    this->Warn(Cat("More transforms than anchors (",
+      this->GetNumberOfAnchorRotations(),
+      " rotations, ",
+      this->GetNumberOfAnchorScales(),
+      " scales, ",
+      this->GetNumberOfAnchorTranslations(),
+      " translations for ",
+      k,
+      " anchors): the extra entries are ignored."));
   }
   std::vector<mdcore::AnchorTransform> transforms(k);
   for (int a = 0; a < k; ++a)
@@ -683,7 +744,7 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
     const mdcore::Report report = I.drag.solve(I.deformer, transforms, o, result, axes);
     for (const std::string& w : report.warnings)
     {
-      vtkWarningMacro(<< "Drag: " << w);
+      this->Warn("Drag: " + w);
     }
     if (!report.ok)
     {
@@ -716,12 +777,14 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
       return false;
     }
   }
-  for (Eigen::Index p = 0; p < deformed.rows(); ++p)
+  carry_points(I.deformer.problem().rest, I.deformer.problem().faces, I.follow, deformed);
+  for (Eigen::Index v = 0; v < deformed.rows(); ++v)
   {
-    if (!deformed.row(p).allFinite())
+    if (!deformed.row(v).allFinite())
     {
       vtkErrorMacro("The solve produced a non-finite position at point "
-                    << p << " (the transforms or coordinates overflow double precision); no output.");
+                    << I.tris.weld.firstPoint[v]
+                    << " (the transforms or coordinates overflow double precision); no output.");
       return false;
     }
   }
@@ -730,18 +793,7 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   output->ShallowCopy(input);
   vtkNew<vtkPoints> points;
   points->SetDataType(input->GetPoints()->GetDataType());
-  points->SetNumberOfPoints(deformed.rows());
-  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData()))
-  {
-    std::copy_n(deformed.data(), deformed.size(), coords->GetPointer(0)); // both row-major xyz
-  }
-  else
-  {
-    for (Eigen::Index p = 0; p < deformed.rows(); ++p)
-    {
-      points->SetPoint(p, deformed.row(p).data());
-    }
-  }
+  ScatterPositions(deformed, I.tris.weld, points);
   output->SetPoints(points);
 
   const vtkIdType numCells = input->GetNumberOfCells();
@@ -805,6 +857,21 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   return true;
 }
 
+void vtkMaterialDeform::Warn(const std::string& text)
+{
+  // Real meshes can raise many warnings; a handful per execution says what matters.
+  constexpr int MaxWarnings = 4;
+  if (this->WarningsThisExecution < MaxWarnings)
+  {
+    vtkWarningMacro(<< text);
+  }
+  else if (this->WarningsThisExecution == MaxWarnings)
+  {
+    vtkWarningMacro("More warnings in this execution are not shown (at most " << MaxWarnings << " are).");
+  }
+  ++this->WarningsThisExecution;
+}
+
 bool vtkMaterialDeform::CompleteProblem(vtkPolyData*, void*)
 {
   return true;
@@ -835,6 +902,9 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   printList("PinnedAnchors", this->Pinned);
   os << indent << "AnchorIdArray: " << (this->AnchorIdArray ? this->AnchorIdArray : "(none)") << "\n";
   os << indent << "OutputWeights: " << this->OutputWeights << "\n";
+  os << indent << "MergePoints: " << this->MergePoints << "\n";
+  os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
+  os << indent << "FreeComponents: " << (this->FreeComponents == FREE_FOLLOW ? "Follow" : "KeepAtRest") << "\n";
   os << indent << "ActiveAnchor: " << this->ActiveAnchor << "\n";
   os << indent << "DragAnchor: " << this->DragAnchor << "\n";
   os << indent << "TargetPosition: " << this->TargetPosition[0] << " " << this->TargetPosition[1] << " "

@@ -53,6 +53,7 @@ class DeformState;
 }
 
 #include <memory> // for std::unique_ptr
+#include <string> // for std::string
 #include <vector> // for std::vector
 
 class VTKMATERIALDEFORMFILTERS_EXPORT vtkMaterialDeform : public vtkPolyDataAlgorithm
@@ -131,6 +132,50 @@ public:
   vtkSetMacro(OutputWeights, bool);
   vtkGetMacro(OutputWeights, bool);
   vtkBooleanMacro(OutputWeights, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Treat input points closer than MergeTolerance as one vertex (default on): the seams of
+   * textured OBJ files, triangle soups and patch-split meshes then deform as one surface.
+   * The output keeps the input's points, cells and arrays; the points of one vertex get the
+   * same position (that of the vertex's lowest-numbered point, deformed). Point stiffness
+   * arrays take the mean over each vertex's points. Off: every point is its own vertex.
+   */
+  vtkSetMacro(MergePoints, bool);
+  vtkGetMacro(MergePoints, bool);
+  vtkBooleanMacro(MergePoints, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The merge distance as a fraction of the input's bounding-box diagonal, like
+   * vtkCleanPolyData's Tolerance (default 1e-6; 0 merges exactly coincident points only).
+   */
+  vtkSetClampMacro(MergeTolerance, double, 0.0, 1.0);
+  vtkGetMacro(MergeTolerance, double);
+  ///@}
+
+  enum FreeComponentsMode
+  {
+    FREE_FOLLOW = 0,
+    FREE_KEEP_AT_REST = 1
+  };
+  ///@{
+  /**
+   * What a connected component (of the merged mesh) without an anchor does. FREE_FOLLOW
+   * (default): it moves rigidly with the anchored surface nearest to it at rest. Its point
+   * x closest to that surface, and the closest surface point q on face f, fix the rule: every
+   * point p goes to q' + s R (p - q), q' the deformed q and s R the similarity (polar
+   * rotation and volume scale) of f's deformation. Components whose faces are not all in
+   * the region of interest, and any component when no face of positive area is anchored,
+   * keep their rest positions. FREE_KEEP_AT_REST: every such component keeps its rest
+   * positions (the solve leaves it alone).
+   */
+  vtkSetClampMacro(FreeComponents, int, FREE_FOLLOW, FREE_KEEP_AT_REST);
+  vtkGetMacro(FreeComponents, int);
+  void SetFreeComponentsToFollow() { this->SetFreeComponents(FREE_FOLLOW); }
+  void SetFreeComponentsToKeepAtRest() { this->SetFreeComponents(FREE_KEEP_AT_REST); }
   ///@}
 
   ///@{
@@ -294,12 +339,21 @@ protected:
    */
   virtual bool Deform(vtkPolyData* input, vtkPolyData* output);
 
+  /**
+   * Reports a warning; an execution prints at most four, then one line saying more were
+   * not shown.
+   */
+  void Warn(const std::string& text);
+
   std::vector<double> Rotations;    // 4 per anchor
   std::vector<double> Scales;       // 1 per anchor
   std::vector<double> Translations; // 3 per anchor
   std::vector<int> Pinned;
   char* AnchorIdArray = nullptr;
   bool OutputWeights = false;
+  bool MergePoints = true;
+  double MergeTolerance = 1e-6;
+  int FreeComponents = FREE_FOLLOW;
   int ActiveAnchor = -1;
   double ActiveAnchorRotation[3] = { 0, 0, 0 };
   double ActiveAnchorScale[3] = { 1, 1, 1 };
@@ -314,6 +368,7 @@ protected:
   double AngleRange[2] = { -3.141592653589793, 3.141592653589793 };
   int CoarseSamples = 13;
   double DragAnchorCentroid[3] = { 0, 0, 0 };
+  int WarningsThisExecution = 0;
   vtkSmartPointer<vtkDoubleArray> AnchorCentroids; // 3 per anchor, of the last execution
   std::vector<double> EffectiveRotations;          // 4 per anchor, of the last execution
   std::vector<double> EffectiveScales;             // 1 per anchor

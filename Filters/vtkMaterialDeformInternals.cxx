@@ -15,10 +15,16 @@
 #include "vtkSelection.h"
 #include "vtkSelectionNode.h"
 #include "vtkSmartPointer.h"
+#include "vtkStaticCellLocator.h"
+#include "vtkStaticPointLocator.h"
+#include "vtkDoubleArray.h"
 
+#include "DualGraph.h"
 #include "Stiffness.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace vtkMaterialDeformDetail
 {
@@ -53,6 +59,7 @@ Triangulation Triangulate(vtkPolyData* input)
     {
       copy(polys->GetConnectivityArray32()->GetPointer(0));
     }
+    WeldPoints(input, false, 0.0, t);
     return t;
   }
   std::vector<int> tri;
@@ -122,7 +129,276 @@ Triangulation Triangulate(vtkPolyData* input)
     }
   }
   t.faces = Eigen::Map<const mdcore::Faces>(tri.data(), static_cast<Eigen::Index>(tri.size() / 3), 3);
+  WeldPoints(input, false, 0.0, t);
   return t;
+}
+
+void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris)
+{
+  Welding& weld = tris.weld;
+  const vtkIdType n = input->GetNumberOfPoints();
+  weld.vertexOfPoint.resize(static_cast<size_t>(n));
+  weld.firstPoint.clear();
+  weld.identity = true;
+  // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
+  // coordinate, all points in one place) is not welded, so the core's message names it.
+  const double diagonal = n > 0 ? input->GetLength() : 0.0;
+  bool weldable = merge && n > 0 && std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50 &&
+                  (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
+  vtkDataArray* coordinates = n > 0 ? input->GetPoints()->GetData() : nullptr;
+  for (vtkIdType p = 0; weldable && p < n; ++p)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      weldable = weldable && std::isfinite(coordinates->GetComponent(p, c)); // bounds skip NaN
+    }
+  }
+  if (!weldable)
+  {
+    std::iota(weld.vertexOfPoint.begin(), weld.vertexOfPoint.end(), 0);
+    weld.firstPoint.resize(static_cast<size_t>(n));
+    std::iota(weld.firstPoint.begin(), weld.firstPoint.end(), vtkIdType(0));
+    return;
+  }
+  // vtkStaticCleanPolyData's approach: a static locator over the points and its merge map
+  // (each point mapped to the lowest-numbered point it merges with; deterministic).
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(input->GetPoints());
+  vtkNew<vtkStaticPointLocator> locator;
+  locator->SetDataSet(cloud);
+  locator->BuildLocator();
+  std::vector<vtkIdType> mergeMap(static_cast<size_t>(n));
+  locator->MergePoints(tolerance * diagonal, mergeMap.data());
+  std::vector<int> vertexOfFirst(static_cast<size_t>(n), -1);
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    vtkIdType first = mergeMap[p];
+    while (mergeMap[first] != first)
+    {
+      first = mergeMap[first];
+    }
+    if (vertexOfFirst[first] < 0)
+    {
+      vertexOfFirst[first] = weld.NumberOfVertices();
+      weld.firstPoint.push_back(first);
+    }
+    weld.vertexOfPoint[p] = vertexOfFirst[first];
+  }
+  weld.identity = weld.NumberOfVertices() == n;
+  if (weld.identity)
+  {
+    return;
+  }
+  // Triangles in vertex ids; those with two corners in one vertex have no area or adjacency.
+  Eigen::Index kept = 0;
+  for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
+  {
+    const int a = weld.vertexOfPoint[tris.faces(f, 0)], b = weld.vertexOfPoint[tris.faces(f, 1)],
+              c = weld.vertexOfPoint[tris.faces(f, 2)];
+    if (a == b || b == c || a == c)
+    {
+      if (tris.numCollapsed++ == 0)
+      {
+        tris.firstCollapsedCell = tris.cellOfTriangle[f];
+      }
+      continue;
+    }
+    tris.faces.row(kept) << a, b, c;
+    tris.cellOfTriangle[kept++] = tris.cellOfTriangle[f];
+  }
+  tris.faces.conservativeResize(kept, 3);
+  tris.cellOfTriangle.resize(static_cast<size_t>(kept));
+}
+
+std::vector<mdcore::Attachment> SplitFreeComponents(mdcore::DeformProblem& problem,
+  Triangulation& tris,
+  mdcore::IdSample& followed,
+  mdcore::IdSample& stranded)
+{
+  const mdcore::Points& rest = problem.rest;
+  const mdcore::Faces& faces = problem.faces;
+  const int n = static_cast<int>(rest.rows());
+  const int m = static_cast<int>(faces.rows());
+  const auto active = [&](int f) { return problem.region.empty() || problem.region[f] != 0; };
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int f = 0; f < m; ++f)
+  {
+    const int r = mdcore::find_root(parent, faces(f, 0));
+    parent[mdcore::find_root(parent, faces(f, 1))] = r;
+    parent[mdcore::find_root(parent, faces(f, 2))] = r;
+  }
+  std::vector<int> rootOfFace(m);
+  std::vector<char> anchored(n, 0), keep(n, 0), used(n, 0);
+  for (int f = 0; f < m; ++f)
+  {
+    const int r = rootOfFace[f] = mdcore::find_root(parent, faces(f, 0));
+    used[r] = 1;
+    anchored[r] |= (problem.anchorOfFace[f] >= 0 && active(f)) ? 1 : 0;
+    keep[r] |= (anchored[r] || !active(f)) ? 1 : 0;
+  }
+  std::vector<int> freeRoots;
+  for (int r = 0; r < n; ++r)
+  {
+    if (used[r] && !keep[r] && !anchored[r])
+    {
+      freeRoots.push_back(r);
+    }
+  }
+  if (freeRoots.empty())
+  {
+    return {};
+  }
+  // The anchored surface: faces of positive area in anchored components, for a static
+  // cell locator (vertex ids as point ids).
+  const std::vector<char> positive = mdcore::positive_area_faces(rest, faces);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  std::copy_n(rest.data(), rest.size(), vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0));
+  vtkNew<vtkCellArray> polys;
+  std::vector<int> faceOfSurfaceCell;
+  for (int f = 0; f < m; ++f)
+  {
+    if (anchored[rootOfFace[f]] && positive[f])
+    {
+      const vtkIdType ids[3] = { faces(f, 0), faces(f, 1), faces(f, 2) };
+      polys->InsertNextCell(3, ids);
+      faceOfSurfaceCell.push_back(f);
+    }
+  }
+  std::vector<long long> firstCell(n, -1);
+  for (int f = m - 1; f >= 0; --f)
+  {
+    firstCell[rootOfFace[f]] = tris.cellOfTriangle[f];
+  }
+  if (faceOfSurfaceCell.empty())
+  {
+    for (int r : freeRoots)
+    {
+      stranded.add(firstCell[r]);
+    }
+    return {};
+  }
+  vtkNew<vtkPolyData> surface;
+  surface->SetPoints(points);
+  surface->SetPolys(polys);
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(surface);
+  locator->BuildLocator();
+  // Per free component: its point closest to the surface (ties: the lowest vertex id).
+  std::vector<int> slot(n, -1);
+  for (size_t i = 0; i < freeRoots.size(); ++i)
+  {
+    slot[freeRoots[i]] = static_cast<int>(i);
+  }
+  std::vector<double> best(freeRoots.size(), INFINITY);
+  std::vector<int> bestVertex(freeRoots.size(), -1), bestFace(freeRoots.size(), -1);
+  std::vector<char> vertexUsed(n, 0);
+  for (int f = 0; f < m; ++f)
+  {
+    vertexUsed[faces(f, 0)] = vertexUsed[faces(f, 1)] = vertexUsed[faces(f, 2)] = 1;
+  }
+  std::vector<mdcore::Attachment> attachments(freeRoots.size());
+  for (int v = 0; v < n; ++v)
+  {
+    const int i = vertexUsed[v] ? slot[mdcore::find_root(parent, v)] : -1;
+    if (i < 0)
+    {
+      continue;
+    }
+    attachments[i].points.push_back(v);
+    double x[3] = { rest(v, 0), rest(v, 1), rest(v, 2) }, closest[3], distance2;
+    vtkIdType cell;
+    int subId;
+    locator->FindClosestPoint(x, closest, cell, subId, distance2);
+    if (cell >= 0 && distance2 < best[i])
+    {
+      best[i] = distance2;
+      bestVertex[i] = v;
+      bestFace[i] = faceOfSurfaceCell[cell];
+    }
+  }
+  // The reduced problem: the free components' faces go.
+  std::vector<int> newIndex(m, -1);
+  int kept = 0;
+  for (int f = 0; f < m; ++f)
+  {
+    if (slot[rootOfFace[f]] < 0)
+    {
+      newIndex[f] = kept++;
+    }
+  }
+  for (size_t i = 0; i < freeRoots.size(); ++i)
+  {
+    const int f = bestFace[i];
+    attachments[i].face = newIndex[f];
+    attachments[i].barycentric = mdcore::closest_point_barycentric(rest.row(bestVertex[i]).transpose(),
+      rest.row(faces(f, 0)).transpose(),
+      rest.row(faces(f, 1)).transpose(),
+      rest.row(faces(f, 2)).transpose());
+    followed.add(firstCell[freeRoots[i]]);
+  }
+  for (int f = 0; f < m; ++f)
+  {
+    const int g = newIndex[f];
+    if (g < 0)
+    {
+      continue;
+    }
+    tris.faces.row(g) = tris.faces.row(f);
+    tris.cellOfTriangle[g] = tris.cellOfTriangle[f];
+    problem.anchorOfFace[g] = problem.anchorOfFace[f];
+    if (!problem.region.empty())
+    {
+      problem.region[g] = problem.region[f];
+    }
+  }
+  tris.faces.conservativeResize(kept, 3);
+  tris.cellOfTriangle.resize(static_cast<size_t>(kept));
+  problem.anchorOfFace.conservativeResize(kept);
+  if (!problem.region.empty())
+  {
+    problem.region.resize(static_cast<size_t>(kept));
+  }
+  problem.faces = tris.faces;
+  problem.faceLabel.assign(tris.cellOfTriangle.begin(), tris.cellOfTriangle.end());
+  problem.duals = mdcore::dual_edges(problem.faces, n);
+  return attachments;
+}
+
+mdcore::Points VertexPositions(vtkPoints* points, const Welding& weld)
+{
+  const Eigen::Index n = weld.NumberOfVertices();
+  mdcore::Points rest(n, 3);
+  vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData());
+  if (coords && weld.identity)
+  {
+    rest = Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
+    return rest;
+  }
+  vtkDataArray* data = points->GetData();
+  for (Eigen::Index v = 0; v < n; ++v)
+  {
+    data->GetTuple(weld.firstPoint[v], rest.row(v).data());
+  }
+  return rest;
+}
+
+void ScatterPositions(const mdcore::Points& vertices, const Welding& weld, vtkPoints* points)
+{
+  const vtkIdType n = static_cast<vtkIdType>(weld.vertexOfPoint.size());
+  points->SetNumberOfPoints(n);
+  vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData());
+  if (coords && weld.identity)
+  {
+    std::copy_n(vertices.data(), vertices.size(), coords->GetPointer(0)); // both row-major xyz
+    return;
+  }
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    points->SetPoint(p, vertices.row(weld.vertexOfPoint[p]).data());
+  }
 }
 
 bool SelectedTriangles(vtkPolyData* input,
@@ -152,12 +428,17 @@ bool SelectedTriangles(vtkPolyData* input,
   vtkDataArray* points = marked->GetPointData()->GetArray("vtkInsidedness");
   if (points && (node->GetFieldType() == vtkSelectionNode::POINT || !cells))
   {
+    // A vertex is selected when any of its welded points is.
+    std::vector<char> vertexSelected(static_cast<size_t>(tris.weld.NumberOfVertices()), 0);
+    for (size_t p = 0; p < tris.weld.vertexOfPoint.size(); ++p)
+    {
+      vertexSelected[tris.weld.vertexOfPoint[p]] |= points->GetTuple1(static_cast<vtkIdType>(p)) > 0 ? 1 : 0;
+    }
     for (size_t f = 0; f < m; ++f)
     {
-      selected[f] = points->GetTuple1(tris.faces(f, 0)) > 0 && points->GetTuple1(tris.faces(f, 1)) > 0 &&
-                        points->GetTuple1(tris.faces(f, 2)) > 0
-                      ? 1
-                      : 0;
+      selected[f] =
+        vertexSelected[tris.faces(f, 0)] && vertexSelected[tris.faces(f, 1)] && vertexSelected[tris.faces(f, 2)] ? 1
+                                                                                                                 : 0;
     }
     return true;
   }
@@ -276,8 +557,8 @@ bool GetStiffnessArray(vtkAlgorithm* self,
     array = nullptr;
     return false;
   }
-  const vtkIdType expected = association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints()
-                                                                                    : input->GetNumberOfCells();
+  const vtkIdType expected =
+    association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
   if (array->GetNumberOfTuples() != expected)
   {
     error = Cat(what,
@@ -339,14 +620,25 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   }
   return true;
 }
-Eigen::VectorXd PointValues(vtkDataArray* array, Eigen::Index numPoints, int component)
+Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component)
 {
-  Eigen::VectorXd values(numPoints);
-  for (Eigen::Index p = 0; p < numPoints; ++p)
+  const Welding& weld = tris.weld;
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(weld.NumberOfVertices());
+  if (weld.identity)
   {
-    values[p] = array->GetComponent(p, component);
+    for (Eigen::Index p = 0; p < values.size(); ++p)
+    {
+      values[p] = array->GetComponent(p, component);
+    }
+    return values;
   }
-  return values;
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(values.size());
+  for (size_t p = 0; p < weld.vertexOfPoint.size(); ++p)
+  {
+    values[weld.vertexOfPoint[p]] += array->GetComponent(static_cast<vtkIdType>(p), component);
+    count[weld.vertexOfPoint[p]] += 1.0;
+  }
+  return values.cwiseQuotient(count);
 }
 
 Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component)
@@ -371,7 +663,7 @@ bool BendingFromArray(vtkDataArray* array,
   const int c0 = component < 0 ? 0 : component;
   if (association == vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
-    bending = mdcore::bending_from_points(problem.duals, PointValues(array, problem.rest.rows(), c0));
+    bending = mdcore::bending_from_points(problem.duals, PointValues(array, tris, c0));
     return true;
   }
   if (array->GetNumberOfComponents() == 3 && component < 0)

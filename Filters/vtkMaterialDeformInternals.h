@@ -7,6 +7,7 @@
 
 #include "DragSolver.h"
 #include "MaterialDeformer.h"
+#include "Messages.h"
 #include "UnionFind.h"
 
 #include <sstream>
@@ -34,19 +35,59 @@ std::string Cat(const Parts&... parts)
   return s.str();
 }
 
-/// The input's triangles: internal triangulation of polygons and strips, with the input
-/// cell id of every triangle.
+/// Coincident input points as one vertex of the solve (the MergePoints property): the vertex
+/// of every input point, and the first (lowest-numbered) point of every vertex, which gives
+/// its rest position. Vertices are numbered in the order of their first points, so a mesh
+/// without coincident points (or merging off) gives vertex p = point p.
+struct Welding
+{
+  std::vector<int> vertexOfPoint;    ///< #points
+  std::vector<vtkIdType> firstPoint; ///< #vertices, ascending
+  bool identity = true;              ///< vertex p is point p
+
+  int NumberOfVertices() const { return static_cast<int>(this->firstPoint.size()); }
+};
+
+/// The input's triangles as the solve sees them: polygons and strips triangulated, points
+/// welded into vertices, with the input cell id of every triangle.
 struct Triangulation
 {
-  mdcore::Faces faces;
+  mdcore::Faces faces; ///< #triangles by 3 vertex ids
   std::vector<vtkIdType> cellOfTriangle;
   vtkIdType numTriangulated = 0; // non-triangle cells that were split
   vtkIdType firstTriangulated = -1;
   bool allTriangles = true;
+  Welding weld;
+  vtkIdType numCollapsed = 0; ///< triangles dropped because welding merged two of their corners
+  vtkIdType firstCollapsedCell = -1;
 };
 
-/// Triangulates the input's polygons and strips (fast path for all-triangle meshes).
+/// Triangulates the input's polygons and strips (fast path for all-triangle meshes), in
+/// input point ids (an identity welding).
 Triangulation Triangulate(vtkPolyData* input);
+
+/// Welds the input's points closer than tolerance x (bounding-box diagonal) into one vertex
+/// with vtkStaticPointLocator (merge false: the identity), rewrites the triangles in vertex
+/// ids and drops those whose corners merged.
+void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris);
+
+/// The connected components (of vertices) without an anchor that FreeComponents = Follow
+/// moves: it takes them out of the problem and the triangulation (their vertices stay, unused
+/// by any face) and returns how each follows the anchored surface nearest to it at rest
+/// (faces numbered as in the reduced problem). A component follows if no face of it is an
+/// anchor and all its faces are in the region. `followed` gets the first cell of each;
+/// when no anchored face has positive area they all stay (`stranded`) and nothing changes.
+/// The problem's duals are rebuilt when faces go.
+std::vector<mdcore::Attachment> SplitFreeComponents(mdcore::DeformProblem& problem,
+  Triangulation& tris,
+  mdcore::IdSample& followed,
+  mdcore::IdSample& stranded);
+
+/// #vertices by 3 rest positions: each vertex at its first point.
+mdcore::Points VertexPositions(vtkPoints* points, const Welding& weld);
+
+/// Writes the positions of the vertices (#vertices by 3) to all their points.
+void ScatterPositions(const mdcore::Points& vertices, const Welding& weld, vtkPoints* points);
 
 /// Per triangle flags of one selection node (a point selection selects the faces whose
 /// three points are all selected). False with `error` if the selection cannot be applied.
@@ -83,9 +124,9 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   int& association,
   std::string& error);
 
-/// Component `component` of a point array (#V values) or of a cell array per triangle
-/// (#F values, through the triangle's input cell).
-Eigen::VectorXd PointValues(vtkDataArray* array, Eigen::Index numPoints, int component);
+/// Component `component` of a point array per vertex (the mean over the vertex's points), or
+/// of a cell array per triangle (through the triangle's input cell).
+Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component);
 Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component);
 
 /// Bending per dual edge (DESIGN.md section 2) from a validated array: point data -> rule 2,
@@ -115,10 +156,13 @@ struct vtkMaterialDeform::Internals
     std::string anchorArray;
     std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
     std::vector<int> pinned;
+    double merge = -1.0; // MergeTolerance, or -1 with MergePoints off
+    int freeComponents = 0;
 
     auto tie() const
     {
-      return std::tie(arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned);
+      return std::tie(
+        arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned, merge, freeComponents);
     }
     bool operator==(const Key& o) const { return this->tie() == o.tie(); }
   };
@@ -127,6 +171,7 @@ struct vtkMaterialDeform::Internals
   mdcore::MaterialDeformer deformer;
   mdcore::DragSolver drag; ///< caches the functionals' rest data per preparation
   vtkMaterialDeformDetail::Triangulation tris;
+  std::vector<mdcore::Attachment> follow; ///< FreeComponents = Follow: the components carried
   int numAnchors = 0;
   std::vector<std::string> prepareWarnings;
 };

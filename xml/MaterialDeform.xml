@@ -256,6 +256,40 @@
         <BooleanDomain name="bool"/>
         <Documentation>Also output cell data BlendWeights (one component per anchor) to see the propagation.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Treat points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one point per
+          vertex and texture coordinate), triangle soups and meshes split into patches deform as one surface. The
+          output keeps the input's points, cells and arrays; coincident points end at the same position. A point
+          stiffness array takes the mean over the merged points. Turn off to let coincident points move apart
+          (a cut that should open).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MergeTolerance" command="SetMergeTolerance" number_of_elements="1"
+          default_values="1e-6" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>
+          The merge distance of MergePoints as a fraction of the input's bounding-box diagonal (like Clean's
+          Tolerance); 0 merges exactly coincident points only.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MergePoints" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="FreeComponents" command="SetFreeComponents" number_of_elements="1"
+          default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Follow"/>
+          <Entry value="1" text="KeepAtRest"/>
+        </EnumerationDomain>
+        <Documentation>
+          What a connected part without an anchor does (eyes, teeth, buttons). Follow: it moves rigidly with the
+          anchored surface nearest to it at rest, attached at its closest point q on face f (every point x goes to
+          q' + s R (x - q), with q' the deformed q and s R the rotation and scale of f's deformation). KeepAtRest:
+          it stays where it is.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="FactorizationCount" command="GetFactorizationCount" information_only="1"
           number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper/>
@@ -310,6 +344,11 @@
       <PropertyGroup label="Stiffness">
         <Property name="ShearStiffness"/>
         <Property name="BendingStiffness"/>
+      </PropertyGroup>
+      <PropertyGroup label="Real meshes">
+        <Property name="MergePoints"/>
+        <Property name="MergeTolerance"/>
+        <Property name="FreeComponents"/>
       </PropertyGroup>
       <PropertyGroup label="Output">
         <Property name="OutputWeights"/>

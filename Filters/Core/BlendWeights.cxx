@@ -1,4 +1,5 @@
 #include "BlendWeights.h"
+#include "Messages.h"
 #include "UnionFind.h"
 
 #include "SparseAssembly.h"
@@ -124,15 +125,25 @@ Report blend_weights(int numFaces,
       }
     }
   }
+  IdSample unanchored;
+  std::size_t unanchoredFaces = 0;
   for (int r = 0; r < numFree; ++r)
   {
     if (unanchoredSize[r] > 0)
     {
-      std::ostringstream msg;
-      msg << "a dual-graph component of " << unanchoredSize[r] << " faces (first cell " << label(unanchoredFirst[r])
-          << ") has no anchor: its faces keep the identity transform";
-      report.warnings.push_back(msg.str());
+      unanchored.add(label(unanchoredFirst[r]));
+      unanchoredFaces += static_cast<std::size_t>(unanchoredSize[r]);
     }
+  }
+  if (!unanchored.empty())
+  {
+    report.warnings.push_back(cat(unanchored.count,
+      unanchored.count == 1 ? " dual-graph component" : " dual-graph components",
+      " without an anchor (",
+      unanchoredFaces,
+      " faces; the first cell of each: ",
+      unanchored.ids(),
+      unanchored.count == 1 ? ") keeps the identity transform" : ") keep the identity transform"));
   }
   if (numUnknowns == 0)
   {

@@ -1,5 +1,6 @@
 # The VTK-free numerical core: plain C++17 + Eigen (+ CHOLMOD when asked for).
 add_library(MaterialDeformCore STATIC
+  Attachment.cxx
   BlendWeights.cxx
   DragSolver.cxx
   DualGraph.cxx

@@ -1,4 +1,5 @@
 #include "MaterialDeformer.h"
+#include "Messages.h"
 #include "UnionFind.h"
 
 #include "SparseAssembly.h"
@@ -20,14 +21,6 @@ namespace mdcore
 {
 namespace
 {
-template<typename... Parts>
-std::string cat(const Parts&... parts)
-{
-  std::ostringstream s;
-  s.precision(17);
-  (s << ... << parts);
-  return s.str();
-}
 
 // Step 2's normal matrix: per energy face, K = psi B B^T with B the hat-function gradients
 // of its points (rows of E+ and minus their sum). Returns the free-by-free lower triangle;
@@ -168,7 +161,8 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   if (P.shear.size() != m || P.anchorOfFace.size() != m ||
       static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
       (!P.region.empty() && static_cast<int>(P.region.size()) != m) ||
-      (!P.faceLabel.empty() && static_cast<int>(P.faceLabel.size()) != m) || static_cast<int>(P.pinned.size()) != k)
+      (!P.faceLabel.empty() && static_cast<int>(P.faceLabel.size()) != m) ||
+      (!P.pointLabel.empty() && static_cast<int>(P.pointLabel.size()) != n) || static_cast<int>(P.pinned.size()) != k)
   {
     return report.fail("internal error: problem arrays have inconsistent sizes");
   }
@@ -188,7 +182,7 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     if (!P.rest.row(p).allFinite())
     {
       return report.fail(cat("point ",
-        p,
+        P.point_label(p),
         " has a non-finite coordinate (",
         P.rest(p, 0),
         " ",
@@ -251,9 +245,9 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     return cat(what,
       phi[bad],
       " across the edge (",
-      e.point[0],
+      P.point_label(e.point[0]),
       ", ",
-      e.point[1],
+      P.point_label(e.point[1]),
       ") of cells ",
       label(e.face[0]),
       " and ",
@@ -434,27 +428,21 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
   const auto active = [&](int f) { return P.region.empty() || P.region[f] != 0; };
 
   // ---- step 2 set-up: degenerate faces, point roles, components
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
   std::vector<char> usedByActive(n, 0), usedByInactive(n, 0);
   for (int f = 0; f < m; ++f)
   {
     for (int c = 0; c < 3; ++c)
     {
-      const int p = P.faces(f, c);
-      lo = lo.cwiseMin(P.rest.row(p).transpose());
-      hi = hi.cwiseMax(P.rest.row(p).transpose());
-      (active(f) ? usedByActive : usedByInactive)[p] = 1;
+      (active(f) ? usedByActive : usedByInactive)[P.faces(f, c)] = 1;
     }
   }
-  const double diagonal2 = (hi - lo).squaredNorm();
+  const std::vector<char> positiveArea = positive_area_faces(P.rest, P.faces);
   this->Degenerate.assign(m, 0);
   this->EnergyFace.clear();
   int numDegenerate = 0, firstDegenerate = -1;
   for (int f = 0; f < m; ++f)
   {
-    const Eigen::Vector3d a = P.rest.row(P.faces(f, 0)), b = P.rest.row(P.faces(f, 1)), c = P.rest.row(P.faces(f, 2));
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    if (!(area > 1e-14 * diagonal2))
+    if (!positiveArea[f])
     {
       this->Degenerate[f] = 1;
       if (active(f) && numDegenerate++ == 0)
@@ -550,7 +538,7 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
     {
       report.warnings.push_back(cat(boundaryPinned,
         " pinned points on the region boundary (the first is point ",
-        firstBoundaryPinned,
+        P.point_label(firstBoundaryPinned),
         ") keep their rest positions"));
     }
     this->PinnedPoint.clear();
@@ -567,25 +555,52 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
       }
     }
   }
-  // Points of active faces with no energy term.
+  // Free points whose faces all have zero area: no energy term holds them, so each is
+  // carried by the nearest face of positive area around it (attach_to_nearest_faces).
+  this->Carried.clear();
   {
-    std::vector<char> hasEnergy(n, 0);
+    std::vector<char> hasEnergy(n, 0), energy(m, 0), walkable(m, 0);
     for (int f : this->EnergyFace)
     {
+      energy[f] = 1;
       for (int c = 0; c < 3; ++c)
       {
         hasEnergy[P.faces(f, c)] = 1;
       }
     }
+    std::vector<int> degenerateOnly;
     for (int p = 0; p < n; ++p)
     {
       if (this->PointFix[p] == Fix::Free && !hasEnergy[p])
       {
-        return report.fail(cat("point ",
-          p,
-          " is free but all its faces are degenerate (zero area): ",
-          "nothing determines its position; remove the degenerate faces or pin the point"));
+        degenerateOnly.push_back(p);
+        this->PointFix[p] = Fix::Unused; // not solved: carried, or left at rest
       }
+    }
+    if (!degenerateOnly.empty())
+    {
+      for (int f = 0; f < m; ++f)
+      {
+        walkable[f] = active(f) ? 1 : 0;
+      }
+      std::vector<int> unplaced;
+      this->Carried = attach_to_nearest_faces(P.rest, P.faces, energy, walkable, degenerateOnly, unplaced);
+      IdSample sample, left;
+      for (int p : degenerateOnly)
+      {
+        sample.add(P.point_label(p));
+      }
+      for (int p : unplaced)
+      {
+        left.add(P.point_label(p));
+      }
+      report.warnings.push_back(cat(sample.count,
+        sample.count == 1 ? " point lies only on degenerate (zero-area) faces, the first point "
+                          : " points lie only on degenerate (zero-area) faces, the first points ",
+        sample.ids(),
+        ": each moves rigidly with the nearest face of positive area around it",
+        left.empty() ? std::string()
+                     : cat("; ", left.count, " (the first ", left.ids(), ") have none and keep their rest positions")));
     }
   }
   // Components of the step-2 energy; fix the translation of those without a fixed point.
@@ -641,7 +656,9 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
       }
       this->Gauges[g].restCentroid /= static_cast<double>(this->Gauges[g].anchorPoints.size());
     }
-    std::vector<int> unanchoredSize(n, 0), unanchoredFirst(n, -1);
+    std::vector<int> unanchoredSize(n, 0);
+    IdSample unanchored;
+    std::size_t unanchoredPoints = 0;
     for (int p = 0; p < n; ++p)
     {
       if (this->PointFix[p] != Fix::Free)
@@ -661,21 +678,22 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
       {
         if (unanchoredSize[r]++ == 0)
         {
-          unanchoredFirst[r] = p;
+          unanchored.add(P.point_label(p));
         }
+        ++unanchoredPoints;
         this->PointFix[p] = Fix::Rest;
       }
     }
-    for (int r = 0; r < n; ++r)
+    if (!unanchored.empty())
     {
-      if (unanchoredSize[r] > 0)
-      {
-        report.warnings.push_back(cat("a connected component of ",
-          unanchoredSize[r],
-          " points (first point ",
-          unanchoredFirst[r],
-          ") has no anchor and no fixed point: it keeps its rest positions"));
-      }
+      const bool one = unanchored.count == 1;
+      report.warnings.push_back(cat(unanchored.count,
+        one ? " connected component" : " connected components",
+        " with no anchor and no fixed point (",
+        unanchoredPoints,
+        " points; the first point of each: ",
+        unanchored.ids(),
+        one ? ") keeps its rest positions" : ") keep their rest positions"));
     }
     // One Dirichlet point per gauge removes the translation null space; the gauge shift
     // after the solve then puts the anchor's centroid back at c.
@@ -868,6 +886,7 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   }
   if (this->FreePoint.empty())
   {
+    carry_points(P.rest, P.faces, this->Carried, out);
     ++this->Stats.solves;
     return;
   }
@@ -924,6 +943,7 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
       out.row(p) += shift;
     }
   }
+  carry_points(P.rest, P.faces, this->Carried, out);
   ++this->Stats.solves;
 }
 
@@ -1008,7 +1028,7 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
       if (!out.row(p).allFinite())
       {
         return report.fail(cat("the deformed position of point ",
-          p,
+          this->Problem.point_label(p),
           " is not finite: the transforms overflow double precision (scale or translation too large)"));
       }
     }

@@ -3,6 +3,7 @@
 // deform() is a blend plus back-substitution.
 #pragma once
 
+#include "Attachment.h"
 #include "BlendWeights.h"
 #include "Transforms.h"
 
@@ -13,19 +14,26 @@ namespace mdcore
 /// Everything a factorization depends on (DESIGN.md section 4).
 struct DeformProblem
 {
-  Points rest;                      ///< #V by 3 rest positions
-  Faces faces;                      ///< #F by 3 triangles
-  std::vector<DualEdge> duals;      ///< dual_edges(faces, #V)
-  Eigen::VectorXd shear;            ///< #F, psi_i > 0
-  Eigen::VectorXd bending;          ///< #duals, phi_ij > 0
-  Eigen::VectorXi anchorOfFace;     ///< #F, -1 free, else anchor index in [0, numAnchors)
-  int numAnchors = 0;               ///< k >= 1
-  std::vector<char> pinned;         ///< k flags: the anchor's points are fixed
-  std::vector<char> region;         ///< #F flags (region of interest), or empty for all faces
-  std::vector<long long> faceLabel; ///< #F ids used in messages (VTK cell ids), or empty
+  Points rest;                       ///< #V by 3 rest positions
+  Faces faces;                       ///< #F by 3 triangles
+  std::vector<DualEdge> duals;       ///< dual_edges(faces, #V)
+  Eigen::VectorXd shear;             ///< #F, psi_i > 0
+  Eigen::VectorXd bending;           ///< #duals, phi_ij > 0
+  Eigen::VectorXi anchorOfFace;      ///< #F, -1 free, else anchor index in [0, numAnchors)
+  int numAnchors = 0;                ///< k >= 1
+  std::vector<char> pinned;          ///< k flags: the anchor's points are fixed
+  std::vector<char> region;          ///< #F flags (region of interest), or empty for all faces
+  std::vector<long long> faceLabel;  ///< #F ids used in messages (VTK cell ids), or empty
+  std::vector<long long> pointLabel; ///< #V ids used in messages (VTK point ids), or empty
   /// Anisotropic bending (DESIGN.md section 6): empty, or three #duals fields phi^1..3 > 0
   /// against rotation about the three axes of the frame given to deform().
   std::vector<Eigen::VectorXd> axisBending;
+
+  /// The id that messages use for point p (pointLabel's entry, else p).
+  long long point_label(int p) const
+  {
+    return this->pointLabel.size() == static_cast<size_t>(this->rest.rows()) ? this->pointLabel[p] : p;
+  }
 };
 
 /// Counters that make cache behaviour observable.
@@ -86,6 +94,8 @@ public:
   const DeformerStatistics& statistics() const { return this->Stats; }
   /// Rest centroid c_a of each anchor (mean of its distinct points).
   const std::vector<Eigen::Vector3d>& anchorCentroids() const { return this->AnchorCentroid; }
+  /// Free points that lie only on degenerate faces, each carried by a face of positive area.
+  const std::vector<Attachment>& carried() const { return this->Carried; }
   /// Faces left out of step 2 (area <= 1e-14 diagonal^2).
   const std::vector<char>& degenerate() const { return this->Degenerate; }
   /// The factored position system (free points by free points), e.g. to time its bare
@@ -141,6 +151,7 @@ private:
     Eigen::Vector3d restCentroid;
   };
   std::vector<Gauge> Gauges;
+  std::vector<Attachment> Carried; ///< free points on degenerate faces only, each with its face
   SparseSPDSolver Solver;
   Points Rhs;
 };

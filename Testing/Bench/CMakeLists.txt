@@ -1,7 +1,10 @@
-# Performance benchmark of the VTK-free core (run it by hand on a Release build; it is not a
-# timed test). Bench.Smoke only checks that the smallest cases run.
+# Performance benchmark of the core (run it by hand on a Release build; it is not a timed
+# test). Bench.Smoke only checks that the smallest cases run. The torus soup rows weld their
+# input with the filters' own code (Triangulate, WeldPoints, VertexPositions of the module's
+# private header vtkMaterialDeformInternals.h).
 add_executable(bench bench.cxx)
-target_link_libraries(bench PRIVATE MaterialDeformCore)
+target_include_directories(bench PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
+target_link_libraries(bench PRIVATE MaterialDeformCore MaterialDeform::Filters VTK::CommonCore VTK::CommonDataModel)
 add_test(NAME Bench.Smoke COMMAND bench --max-faces 3000 --updates 2)
 
 # Learning stiffness from poses (cat, 9 poses; linearity in faces and poses).

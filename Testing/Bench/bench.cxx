@@ -2,18 +2,31 @@
 // update (deform() with changed transforms only), the bare fused 3-column back-substitution on
 // the same factor, Eigen's own SimplicialLDLT 3-column solve of the same matrix, and peak memory.
 // Every (mesh, backend) case runs in a fresh child process so that VmHWM is that case's own.
+// Each torus also runs as a triangle soup (3 points per face) that the filters' own welding
+// code (vtkMaterialDeformInternals.h) merges back into the torus before the same problem: the
+// cost of MergePoints beside the indexed row, and a check that the weld reproduces the torus.
 //
 //   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]
 
 #include "MaterialDeformer.h"
 #include "ObjReader.h"
 #include "Shapes.h"
+#include "vtkMaterialDeformInternals.h"
+
+#include "vtkCellArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -94,19 +107,21 @@ const char* backend_name(mdcore::SparseSPDSolver::Backend b)
   return b == mdcore::SparseSPDSolver::Backend::Cholmod ? "cholmod" : "builtin";
 }
 
-/// One case, in the child process: prints "key=value" lines on stdout.
-/// The benchmark problem for a mesh spec ("torus:NV" or "obj:PATH"): unit stiffness, two
-/// small opposite patches (around the faces of smallest and largest centroid x), anchor 0
-/// pinned, anchor 1 rotated. dualMs: time of the dual graph.
-bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem, double& dualMs)
+/// The torus of "torus:NV" (and "torus-soup:NV"): square quads, 2 pi R / nu = 2 pi r / nv.
+mdcore::TriangleMesh bench_torus(int nv)
 {
-  mdcore::TriangleMesh mesh;
+  return mdcore::make_torus(3.0, 1.0, 3 * nv, nv);
+}
+
+/// The mesh of an indexed spec: "torus:NV" or "obj:PATH".
+bool read_bench_mesh(const std::string& spec, mdcore::TriangleMesh& mesh)
+{
   if (spec.rfind("torus:", 0) == 0)
   {
-    const int nv = std::atoi(spec.c_str() + 6);
-    mesh = mdcore::make_torus(3.0, 1.0, 3 * nv, nv); // square quads: 2 pi R / nu = 2 pi r / nv
+    mesh = bench_torus(std::atoi(spec.c_str() + 6));
+    return true;
   }
-  else if (spec.rfind("obj:", 0) == 0)
+  if (spec.rfind("obj:", 0) == 0)
   {
     std::string why;
     if (!benchio::read_obj(spec.substr(4), mesh, why))
@@ -114,7 +129,17 @@ bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem,
       std::cout << "error=" << why << "\n";
       return false;
     }
+    return true;
   }
+  std::cout << "error=unknown mesh spec " << spec << "\n";
+  return false;
+}
+
+/// The benchmark problem on a mesh: unit stiffness, two small opposite patches (around the
+/// faces of smallest and largest centroid x), anchor 0 pinned, anchor 1 rotated. dualMs: time
+/// of the dual graph.
+void bench_problem_from_mesh(mdcore::TriangleMesh mesh, mdcore::DeformProblem& problem, double& dualMs)
+{
   const int m = static_cast<int>(mesh.F.rows());
   Eigen::MatrixX3d centroid(m, 3);
   for (int f = 0; f < m; ++f)
@@ -141,10 +166,161 @@ bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem,
   problem.faces = std::move(mesh.F);
   problem.shear = Eigen::VectorXd::Ones(m);
   problem.bending = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(problem.duals.size()));
+}
+
+/// The benchmark problem for an indexed mesh spec ("torus:NV" or "obj:PATH").
+bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem, double& dualMs)
+{
+  mdcore::TriangleMesh mesh;
+  if (!read_bench_mesh(spec, mesh))
+  {
+    return false;
+  }
+  bench_problem_from_mesh(std::move(mesh), problem, dualMs);
   return true;
 }
 
-int run_case(const std::string& spec, const std::string& backend, int updates)
+constexpr double MergeTolerance = 1e-6; // vtkMaterialDeform's default (x bounding-box diagonal)
+
+/// What the filter does with its input before building the problem: triangulates it, welds
+/// its points (MergePoints on, the default MergeTolerance) and takes the vertices' rest
+/// positions.
+mdcore::Points weld_input(vtkPolyData* input, vtkMaterialDeformDetail::Triangulation& tris)
+{
+  tris = vtkMaterialDeformDetail::Triangulate(input);
+  vtkMaterialDeformDetail::WeldPoints(input, true, MergeTolerance, tris);
+  return vtkMaterialDeformDetail::VertexPositions(input->GetPoints(), tris.weld);
+}
+
+/// A mesh as a triangle soup: 3 fresh points per face (point 3 f + c is corner c of face f),
+/// so every face is its own component; double points, triangle polys.
+vtkSmartPointer<vtkPolyData> make_soup(const mdcore::TriangleMesh& mesh)
+{
+  const vtkIdType m = static_cast<vtkIdType>(mesh.F.rows());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(3 * m);
+  double* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(m + 1);
+  connectivity->SetNumberOfValues(3 * m);
+  for (vtkIdType f = 0; f < m; ++f)
+  {
+    offsets->SetValue(f, 3 * f);
+    for (int c = 0; c < 3; ++c)
+    {
+      const vtkIdType p = 3 * f + c;
+      for (int d = 0; d < 3; ++d)
+      {
+        xyz[3 * p + d] = mesh.V(mesh.F(f, c), d);
+      }
+      connectivity->SetValue(p, p);
+    }
+  }
+  offsets->SetValue(m, 3 * m);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  auto soup = vtkSmartPointer<vtkPolyData>::New();
+  soup->SetPoints(points);
+  soup->SetPolys(polys);
+  return soup;
+}
+
+/// A "torus-soup:NV" case: the soup input (kept alive, as the filter's input is) and how its
+/// weld compares with the torus.
+struct Soup
+{
+  vtkSmartPointer<vtkPolyData> input;
+  std::vector<int> torusVertex; ///< the torus vertex of every welded vertex (of its first point)
+  int torusVertices = 0;
+  long long collapsed = 0;  ///< triangles WeldPoints dropped
+  long long mismatches = 0; ///< soup points not welded into exactly the vertex of their torus vertex
+  double mergeMs = 0.0;     ///< Triangulate + WeldPoints + VertexPositions, cold
+};
+
+/// The benchmark problem of "torus-soup:NV": the torus of "torus:NV" exploded into a soup and
+/// welded back as the filter welds its input (timed), then the same anchors and stiffness.
+bool make_soup_problem(const std::string& spec, Soup& soup, mdcore::DeformProblem& problem, double& dualMs)
+{
+  std::vector<int> torusOfPoint; // the torus vertex of every soup point
+  {
+    const mdcore::TriangleMesh torus = bench_torus(std::atoi(spec.c_str() + 11));
+    soup.input = make_soup(torus);
+    soup.torusVertices = static_cast<int>(torus.V.rows());
+    torusOfPoint.assign(torus.F.data(), torus.F.data() + torus.F.size()); // row-major: point 3 f + c
+  }
+  vtkMaterialDeformDetail::Triangulation tris;
+  const auto t = Clock::now();
+  mdcore::Points rest = weld_input(soup.input, tris);
+  soup.mergeMs = ms_since(t);
+  const vtkMaterialDeformDetail::Welding& weld = tris.weld;
+  soup.collapsed = tris.numCollapsed;
+  soup.torusVertex.resize(static_cast<size_t>(weld.NumberOfVertices()));
+  for (int v = 0; v < weld.NumberOfVertices(); ++v)
+  {
+    soup.torusVertex[v] = torusOfPoint[static_cast<size_t>(weld.firstPoint[v])];
+  }
+  // Right when every vertex holds the points of one torus vertex and all of them.
+  std::vector<int> vertexOfTorus(static_cast<size_t>(soup.torusVertices), -1);
+  soup.mismatches = 0;
+  for (size_t p = 0; p < torusOfPoint.size(); ++p)
+  {
+    const int tv = torusOfPoint[p], v = weld.vertexOfPoint[p];
+    vertexOfTorus[tv] = vertexOfTorus[tv] < 0 ? v : vertexOfTorus[tv];
+    soup.mismatches += (soup.torusVertex[v] != tv || vertexOfTorus[tv] != v) ? 1 : 0;
+  }
+  if (tris.faces.rows() == 0)
+  {
+    std::cout << "error=the weld left no triangles (" << tris.numCollapsed << " collapsed)\n";
+    return false;
+  }
+  bench_problem_from_mesh(mdcore::TriangleMesh{ std::move(rest), std::move(tris.faces) }, problem, dualMs);
+  return true;
+}
+
+/// The deformed positions of an indexed row, for its soup row to compare with: #rows, then
+/// the rows (x y z doubles).
+bool write_positions(const std::string& path, const mdcore::Points& positions)
+{
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const std::int64_t rows = positions.rows();
+  out.write(reinterpret_cast<const char*>(&rows), sizeof rows);
+  out.write(
+    reinterpret_cast<const char*>(positions.data()), static_cast<std::streamsize>(positions.size() * sizeof(double)));
+  return static_cast<bool>(out);
+}
+
+/// max |soup - indexed| / max |indexed| over the deformed positions, the soup's vertices
+/// matched to the torus's through their first points; NaN without the indexed row's file.
+double compare_positions(const std::string& path, const mdcore::Points& soup, const std::vector<int>& torusVertex)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::int64_t rows = 0;
+  if (!in.read(reinterpret_cast<char*>(&rows), sizeof rows) || rows <= 0)
+  {
+    return NAN;
+  }
+  mdcore::Points indexed(rows, 3);
+  if (!in.read(reinterpret_cast<char*>(indexed.data()), static_cast<std::streamsize>(indexed.size() * sizeof(double))))
+  {
+    return NAN;
+  }
+  double diff = 0.0;
+  for (Eigen::Index v = 0; v < soup.rows(); ++v)
+  {
+    const int tv = torusVertex[static_cast<size_t>(v)];
+    if (tv < 0 || tv >= rows)
+    {
+      return NAN;
+    }
+    diff = std::max(diff, (soup.row(v) - indexed.row(tv)).cwiseAbs().maxCoeff());
+  }
+  return diff / indexed.cwiseAbs().maxCoeff();
+}
+
+/// One case, in the child process: prints "key=value" lines on stdout. positions (if not
+/// empty): an indexed row writes its deformed positions there, a soup row compares with them.
+int run_case(const std::string& spec, const std::string& backend, int updates, const std::string& positions)
 {
   using mdcore::SparseSPDSolver;
   const SparseSPDSolver::Backend kind =
@@ -156,19 +332,23 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
   }
   mdcore::DeformProblem problem;
   double dualMs = 0.0;
-  if (!make_bench_problem(spec, problem, dualMs))
+  const bool isSoup = spec.rfind("torus-soup:", 0) == 0;
+  Soup soup;
+  if (!(isSoup ? make_soup_problem(spec, soup, problem, dualMs) : make_bench_problem(spec, problem, dualMs)))
   {
     return 1;
   }
   const int m = static_cast<int>(problem.faces.rows());
+  const Eigen::Index vertices = problem.rest.rows();
   auto t = Clock::now();
 
   // Preparation: blend weights and both factorizations (the deformer runs the two steps on
-  // two threads when the machine has more than one core).
+  // two threads when the machine has more than one core); a soup's includes its weld, as the
+  // filter's preparation does.
   mdcore::MaterialDeformer deformer;
   t = Clock::now();
   const mdcore::Report report = deformer.prepare(std::move(problem));
-  const double prepareMs = ms_since(t);
+  const double prepareMs = ms_since(t) + (isSoup ? soup.mergeMs : 0.0);
   if (!report.ok)
   {
     std::cout << "error=prepare: " << report.error << "\n";
@@ -223,14 +403,23 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
   const double peak = peak_rss_mb(); // everything the deformer needs, before the comparison
 
   // Re-preparation in the now warm process (as when the anchor selection changes in a
-  // session): the median of two more prepare() calls on the same deformer.
+  // session): the median of two more prepare() calls on the same deformer (a soup's after
+  // welding its input again, as the filter does).
   std::vector<double> reprepareMs;
   for (int i = 0; i < 2; ++i)
   {
+    double weldMs = 0.0;
+    if (isSoup)
+    {
+      vtkMaterialDeformDetail::Triangulation tris;
+      t = Clock::now();
+      weld_input(soup.input, tris);
+      weldMs = ms_since(t);
+    }
     mdcore::DeformProblem again = deformer.problem();
     t = Clock::now();
     const mdcore::Report r = deformer.prepare(std::move(again));
-    reprepareMs.push_back(ms_since(t));
+    reprepareMs.push_back(weldMs + ms_since(t));
     if (!r.ok)
     {
       std::cout << "error=re-prepare: " << r.error << "\n";
@@ -265,13 +454,35 @@ int run_case(const std::string& spec, const std::string& backend, int updates)
     }
   }
 
+  // The soup row's deformed positions against its indexed row's (after the same updates).
+  double positionDiff = NAN;
+  if (!positions.empty() && isSoup)
+  {
+    positionDiff = compare_positions(positions, out, soup.torusVertex);
+  }
+  else if (!positions.empty() && !write_positions(positions, out))
+  {
+    std::cout << "error=cannot write " << positions << "\n";
+    return 1;
+  }
+
   const mdcore::DeformerStatistics& stats = deformer.statistics();
   int anchorFaces = 0;
   for (int f = 0; f < m; ++f)
   {
     anchorFaces += deformer.problem().anchorOfFace[f] >= 0 ? 1 : 0;
   }
+  if (isSoup)
+  {
+    std::cout << "merge_ms=" << soup.mergeMs << "\n"
+              << "soup_points=" << soup.input->GetNumberOfPoints() << "\n"
+              << "torus_vertices=" << soup.torusVertices << "\n"
+              << "collapsed=" << soup.collapsed << "\n"
+              << "weld_mismatches=" << soup.mismatches << "\n"
+              << "position_diff=" << positionDiff << "\n";
+  }
   std::cout << "faces=" << m << "\n"
+            << "vertices=" << vertices << "\n"
             << "anchors=2x" << anchorFaces / 2 << "\n"
             << "unknowns=" << n << "\n"
             << "dual_ms=" << dualMs << "\n"
@@ -450,7 +661,12 @@ int run_region_case(const std::string& spec, double percent, int updates)
 }
 
 /// Runs one case in a fresh process (fork + exec of this executable) and parses its output.
-Row run_child(const char* self, const std::string& spec, const std::string& backend, int updates)
+/// positions: passed on to run_case (empty: none).
+Row run_child(const char* self,
+  const std::string& spec,
+  const std::string& backend,
+  int updates,
+  const std::string& positions = {})
 {
   Row row;
   int fd[2];
@@ -466,7 +682,21 @@ Row run_child(const char* self, const std::string& spec, const std::string& back
     dup2(fd[1], STDOUT_FILENO);
     close(fd[0]);
     close(fd[1]);
-    execl(self, self, "--child", spec.c_str(), backend.c_str(), updatesArg.c_str(), static_cast<char*>(nullptr));
+    if (positions.empty())
+    {
+      execl(self, self, "--child", spec.c_str(), backend.c_str(), updatesArg.c_str(), static_cast<char*>(nullptr));
+    }
+    else
+    {
+      execl(self,
+        self,
+        "--child",
+        spec.c_str(),
+        backend.c_str(),
+        updatesArg.c_str(),
+        positions.c_str(),
+        static_cast<char*>(nullptr));
+    }
     std::perror("exec");
     _exit(127);
   }
@@ -513,6 +743,20 @@ std::string fixed(const std::string& value, int digits)
   return s;
 }
 
+/// A fresh empty file for one indexed row's deformed positions (empty string on failure).
+std::string temp_path()
+{
+  const char* dir = std::getenv("TMPDIR");
+  std::string path = std::string(dir && *dir ? dir : "/tmp") + "/bench-positions-XXXXXX";
+  const int fd = mkstemp(&path[0]);
+  if (fd < 0)
+  {
+    return {};
+  }
+  close(fd);
+  return path;
+}
+
 std::string load()
 {
   std::ifstream in("/proc/loadavg");
@@ -531,7 +775,7 @@ int usage(const char* self)
 
 int main(int argc, char** argv)
 {
-  if (argc == 5 && std::strcmp(argv[1], "--child") == 0)
+  if ((argc == 5 || argc == 6) && std::strcmp(argv[1], "--child") == 0)
   {
     const int updates = std::max(1, std::atoi(argv[4]));
     if (std::strcmp(argv[3], "aniso") == 0)
@@ -542,7 +786,7 @@ int main(int argc, char** argv)
     {
       return run_region_case(argv[2], 5.0, updates);
     }
-    return run_case(argv[2], argv[3], updates);
+    return run_case(argv[2], argv[3], updates, argc == 6 ? argv[5] : "");
   }
   using mdcore::SparseSPDSolver;
   long long maxFaces = -1;
@@ -600,15 +844,20 @@ int main(int argc, char** argv)
   struct Case
   {
     std::string name, spec;
-    long long faces; // known in advance, for --max-faces
+    long long faces;                          // known in advance, for --max-faces
+    std::string soupName = {}, soupSpec = {}; // the torus's soup row (main table only), same faces
   };
   std::vector<Case> cases;
   for (int nv : { 18, 50, 100, 196, 408 })
   {
     const long long faces = 6LL * nv * nv;
-    std::ostringstream name;
-    name << "torus " << nv * 3 << "x" << nv;
-    cases.push_back({ name.str(), "torus:" + std::to_string(nv), faces });
+    std::ostringstream size;
+    size << nv * 3 << "x" << nv;
+    cases.push_back({ "torus " + size.str(),
+      "torus:" + std::to_string(nv),
+      faces,
+      "torus soup " + size.str(),
+      "torus-soup:" + std::to_string(nv) });
   }
   cases.insert(cases.begin() + 2, Case{ "cat-reference", "obj:" + catPath, 14410 });
 
@@ -618,16 +867,20 @@ int main(int argc, char** argv)
                " re-prep = median of two more calls in the same process\n"
             << "update = deform() with a changed angle; bare = fused solve3 on the same factor; eigen = Eigen "
                "SimplicialLDLT::solve (3 columns) of the same matrix\n"
-            << "peak = VmHWM after prepare + updates (mesh, problem and deformer), before the Eigen comparison\n\n";
+            << "peak = VmHWM after prepare + updates (mesh, problem and deformer), before the Eigen comparison\n"
+            << "torus soup = the torus above as a triangle soup (3 points per face) welded back as the filter does"
+               " (Triangulate + WeldPoints + VertexPositions);\n  its prep and re-prep include the weld, merge = the"
+               " cold weld alone; its peak includes the soup vtkPolyData (the filter's input)\n\n";
   char header[512];
   std::snprintf(header,
     sizeof header,
-    "%-16s %-8s %8s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8s",
+    "%-19s %-8s %8s %9s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8s",
     "mesh",
     "backend",
     "faces",
     "anchors",
     "prep ms",
+    "merge ms",
     "re-prep",
     "update ms",
     "bare ms",
@@ -638,11 +891,53 @@ int main(int argc, char** argv)
     "rel.diff");
   std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
   int failures = 0;
+  // One row of the table; false if the case failed.
+  const auto print_row = [&](const std::string& name, const std::string& b, const Row& r)
+  {
+    if (r.kv.count("error"))
+    {
+      std::cout << name << " [" << b << "]: FAILED (" << r.get("error") << ")\n";
+      ++failures;
+      return false;
+    }
+    const double update = std::atof(r.get("update_ms").c_str()), bare = std::atof(r.get("bare_ms").c_str());
+    char ratio[32], line[512];
+    std::snprintf(ratio, sizeof ratio, "%.2f", update / bare);
+    std::snprintf(line,
+      sizeof line,
+      "%-19s %-8s %8s %9s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8.1e",
+      name.c_str(),
+      b.c_str(),
+      r.get("faces").c_str(),
+      r.get("anchors").c_str(),
+      fixed(r.get("prepare_ms"), 1).c_str(),
+      fixed(r.get("merge_ms"), 2).c_str(),
+      fixed(r.get("reprepare_ms"), 1).c_str(),
+      fixed(r.get("update_ms"), 3).c_str(),
+      fixed(r.get("bare_ms"), 3).c_str(),
+      fixed(r.get("eigen_ms"), 3).c_str(),
+      ratio,
+      fixed(r.get("peak_mb"), 0).c_str(),
+      r.get("factor_nnz").c_str(),
+      std::atof(r.get("rel_diff").c_str()));
+    std::cout << line << std::endl;
+    return true;
+  };
+  struct Merge
+  {
+    std::string name, backend;
+    Row indexed, soup;
+  };
+  std::vector<Merge> merges;
   for (const Case& c : cases)
   {
     if (maxFaces >= 0 && c.faces > maxFaces)
     {
       std::cout << c.name << ": skipped (--max-faces " << maxFaces << ")\n";
+      if (!c.soupSpec.empty())
+      {
+        std::cout << c.soupName << ": skipped (--max-faces " << maxFaces << ")\n";
+      }
       continue;
     }
     if (c.spec.rfind("obj:", 0) == 0 && !std::ifstream(c.spec.substr(4)))
@@ -652,34 +947,77 @@ int main(int argc, char** argv)
     }
     for (const std::string& b : backends)
     {
-      const Row r = run_child(argv[0], c.spec, b, updates);
-      if (r.kv.count("error"))
+      // The indexed row leaves its deformed positions for its soup row, which runs next.
+      const std::string positions = c.soupSpec.empty() ? std::string() : temp_path();
+      const Row r = run_child(argv[0], c.spec, b, updates, positions);
+      const bool indexedOk = print_row(c.name, b, r);
+      if (!c.soupSpec.empty())
       {
-        std::cout << c.name << " [" << b << "]: FAILED (" << r.get("error") << ")\n";
-        ++failures;
-        continue;
+        const Row s = run_child(argv[0], c.soupSpec, b, updates, positions);
+        if (print_row(c.soupName, b, s) && indexedOk)
+        {
+          merges.push_back({ c.name, b, r, s });
+        }
+        if (!positions.empty())
+        {
+          std::remove(positions.c_str());
+        }
       }
-      const double update = std::atof(r.get("update_ms").c_str()), bare = std::atof(r.get("bare_ms").c_str());
-      char ratio[32], line[512];
-      std::snprintf(ratio, sizeof ratio, "%.2f", update / bare);
-      std::snprintf(line,
-        sizeof line,
-        "%-16s %-8s %8s %9s %9s %9s %9s %9s %9s %8s %8s %10s %8.1e",
-        c.name.c_str(),
-        b.c_str(),
-        r.get("faces").c_str(),
-        r.get("anchors").c_str(),
-        fixed(r.get("prepare_ms"), 1).c_str(),
-        fixed(r.get("reprepare_ms"), 1).c_str(),
-        fixed(r.get("update_ms"), 3).c_str(),
-        fixed(r.get("bare_ms"), 3).c_str(),
-        fixed(r.get("eigen_ms"), 3).c_str(),
-        ratio,
-        fixed(r.get("peak_mb"), 0).c_str(),
-        r.get("factor_nnz").c_str(),
-        std::atof(r.get("rel_diff").c_str()));
-      std::cout << line << std::endl;
     }
+  }
+
+  // The soup rows' weld: its share of the indexed preparation, and whether it gave the torus back.
+  std::cout << "\nMerge: the soup rows' Triangulate + WeldPoints (MergePoints on, MergeTolerance " << MergeTolerance
+            << ") + VertexPositions, cold, as a share of the indexed row's prep\n(contract: <= 10 % at 230k and 1M "
+               "faces); pos.diff = max |soup - indexed| / max |indexed| of the deformed positions after the last "
+               "update\n\n";
+  std::snprintf(header,
+    sizeof header,
+    "%-16s %-8s %9s %9s %9s %9s %9s %7s %9s %9s  %s",
+    "mesh",
+    "backend",
+    "points",
+    "vertices",
+    "torus V",
+    "merge ms",
+    "idx prep",
+    "share",
+    "collapsed",
+    "pos.diff",
+    "weld");
+  std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
+  for (const Merge& g : merges)
+  {
+    const double mergeMs = std::atof(g.soup.get("merge_ms").c_str());
+    const double indexedPrep = std::atof(g.indexed.get("prepare_ms").c_str());
+    const double diff = std::atof(g.soup.get("position_diff", "nan").c_str());
+    // The weld gave the torus back: one vertex per torus vertex holding exactly its points, no
+    // triangle dropped; and the deformation is the indexed row's (up to rounding).
+    const bool welded = g.soup.get("vertices") == g.soup.get("torus_vertices") &&
+                        g.soup.get("vertices") == g.indexed.get("vertices") &&
+                        g.soup.get("faces") == g.indexed.get("faces") && g.soup.get("weld_mismatches") == "0";
+    const bool agrees = diff <= 1e-9; // false for NaN
+    std::string verdict = welded && agrees ? "ok" : "FAILED:";
+    verdict += welded ? "" : " " + g.soup.get("weld_mismatches") + " soup points not in their torus vertex's vertex;";
+    verdict += agrees ? "" : " the deformed positions differ";
+    failures += welded && agrees ? 0 : 1;
+    char share[32], line[512];
+    std::snprintf(share, sizeof share, "%.1f %%", 100.0 * mergeMs / indexedPrep);
+    std::snprintf(line,
+      sizeof line,
+      "%-16s %-8s %9s %9s %9s %9s %9s %7s %9s %9.1e  %s",
+      g.name.c_str(),
+      g.backend.c_str(),
+      g.soup.get("soup_points").c_str(),
+      g.soup.get("vertices").c_str(),
+      g.soup.get("torus_vertices").c_str(),
+      fixed(g.soup.get("merge_ms"), 2).c_str(),
+      fixed(g.indexed.get("prepare_ms"), 1).c_str(),
+      share,
+      g.soup.get("collapsed").c_str(),
+      diff,
+      verdict.c_str());
+    std::cout << line << std::endl;
   }
 
   // Anisotropic bending (DESIGN.md section 6) against isotropic, built-in backend.

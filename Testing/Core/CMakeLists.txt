@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 add_executable(CoreTests
+  TestAttachment.cxx
   TestBlendWeights.cxx
   TestDragSolver.cxx
   TestDualGraph.cxx

@@ -155,8 +155,8 @@ TEST(BlendWeights, ComponentWithoutAnchorGetsZeroRowsAndAWarning)
   ASSERT_EQ(r.warnings.size(), 1u) << joined(r.warnings);
   const std::string& w = r.warnings[0];
   EXPECT_TRUE(contains(w, std::to_string(torus.F.rows()) + " faces")) << w;
-  EXPECT_TRUE(contains(w, "first cell " + std::to_string(1000 + first))) << w;
-  EXPECT_TRUE(contains(w, "no anchor")) << w;
+  EXPECT_TRUE(contains(w, "1 dual-graph component without an anchor")) << w;
+  EXPECT_TRUE(contains(w, "the first cell of each: " + std::to_string(1000 + first) + ")")) << w;
   for (int f = first; f < m; ++f)
   {
     EXPECT_EQ(W.row(f).cwiseAbs().maxCoeff(), 0.0) << "face " << f;

@@ -213,14 +213,34 @@ TEST(Errors, DegenerateFacesWarnWithCountAndFirstCell)
   EXPECT_LT(max_abs_diff(X, g.mesh.V), 1e-12);
 }
 
-TEST(Errors, FreePointWithOnlyDegenerateFaces)
+TEST(Errors, FreePointWithOnlyDegenerateFacesIsCarried)
 {
+  // Point n lies on the grid edge (1, 2) and only on the zero-area face (1, n, 2): it is
+  // carried by the nearest face of positive area, through its closest point, which is n
+  // itself (on that face's edge): n must end on the deformed edge, half way.
   GridCase g;
   const int n = static_cast<int>(g.mesh.V.rows());
   g.mesh.V.conservativeResize(n + 1, 3);
-  g.mesh.V.row(n) = Eigen::RowVector3d(1.5, 0.0, 0.0); // on the edge (1, 2)
+  g.mesh.V.row(n) = Eigen::RowVector3d(1.5, 0.0, 0.0);
   g.add_face(1, n, 2);
-  expect_prepare_fails(g.problem(), { "point " + std::to_string(n), "degenerate" });
+  DeformProblem p = g.problem();
+  p.pinned[0] = 1;
+  MaterialDeformer d;
+  const Report r = d.prepare(p);
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string w = joined(r.warnings);
+  EXPECT_TRUE(contains(w, "1 point lies only on degenerate (zero-area) faces, the first point " + std::to_string(n)))
+    << w;
+  ASSERT_EQ(d.carried().size(), 1u);
+  std::vector<AnchorTransform> t(2);
+  t[1].axis = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();
+  t[1].angleDegrees = 50.0;
+  t[1].scale = 1.3;
+  Points X;
+  ASSERT_TRUE(d.deform(t, X).ok);
+  ASSERT_TRUE(X.allFinite());
+  EXPECT_LT((X.row(n) - 0.5 * (X.row(1) + X.row(2))).norm(), 1e-12);
+  EXPECT_GT((X.row(n) - p.rest.row(n)).norm(), 1e-3); // it moved
 }
 
 TEST(Errors, DegenerateFacesAreLeftOutOfThePositionSolve)

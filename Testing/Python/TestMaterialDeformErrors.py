@@ -97,8 +97,9 @@ check(out.GetNumberOfCells() == 200 and out.VTKObject.GetPolys().IsHomogeneous()
 two = AppendGeometry(Input=[Sphere(Center=[0, 0, 0]), Sphere(Center=[3, 0, 0])])
 c = simple.MaterialDeform(Input=two, Selection=IDSelectionSource(IDs=[0, 3], FieldType='CELL'))
 c.AnchorRotations = [0, 0, 1, 40]
-out = run(c, ["has no anchor and no fixed point", "keeps its rest positions"], "component without anchor",
-          expect_output=True)
+c.FreeComponents = 'KeepAtRest'
+out = run(c, ["1 connected component with no anchor and no fixed point", "keeps its rest positions"],
+          "component without anchor", expect_output=True)
 rest = np.array(T.fetch(two).Points, dtype=float)
 X = np.array(out.Points, dtype=float)
 far = rest[:, 0] > 1.5
