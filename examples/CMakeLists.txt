@@ -16,6 +16,11 @@ foreach (script IN LISTS examples)
             --plugin "$<TARGET_FILE:MaterialDeformation>" --output "${CMAKE_BINARY_DIR}/examples")
   set_tests_properties(MaterialDeform.Example.${figure} PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback")
 endforeach ()
+# Not a paper figure: the README's "Real meshes" picture (split patches, floating eyes).
+add_test(NAME MaterialDeform.Example.real_meshes
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/real_meshes.py"
+          --plugin "$<TARGET_FILE:MaterialDeformation>" --output "${CMAKE_BINARY_DIR}/examples")
+set_tests_properties(MaterialDeform.Example.real_meshes PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback")
 
 # Sanitized build: pvpython, pvbatch (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
 materialdeform_sanitize_tests(HOST)

@@ -14,7 +14,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = ["fig01_tentacle", "fig02_pipeline", "fig04_bar", "fig10_anisotropic", "fig14_head", "fig15_limb",
-            "fig16_cloth_letters"]
+            "fig16_cloth_letters", "real_meshes"]
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--plugin", help="MaterialDeformation.so (default: loaded through PV_PLUGIN_PATH)")
