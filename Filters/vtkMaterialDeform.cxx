@@ -306,6 +306,18 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
                                                                      << " lines): nothing to deform.");
     return false;
   }
+  for (int f = 0; f < m; ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      if (T.faces(f, c) < 0 || T.faces(f, c) >= input->GetNumberOfPoints())
+      {
+        vtkErrorMacro("Cell " << T.cellOfTriangle[f] << " uses point " << T.faces(f, c) << " beyond the "
+                              << input->GetNumberOfPoints() << " points.");
+        return false;
+      }
+    }
+  }
   if (T.numTriangulated > 0)
   {
     this->Warn(Cat(T.numTriangulated,
@@ -792,7 +804,9 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
 
   output->ShallowCopy(input);
   vtkNew<vtkPoints> points;
-  points->SetDataType(input->GetPoints()->GetDataType());
+  points->SetDataType(this->OutputPointsPrecision == vtkAlgorithm::DEFAULT_PRECISION ? input->GetPoints()->GetDataType()
+                      : this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT
+                                                                                      : VTK_DOUBLE);
   ScatterPositions(deformed, I.tris.weld, points);
   output->SetPoints(points);
 
@@ -902,6 +916,7 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   printList("PinnedAnchors", this->Pinned);
   os << indent << "AnchorIdArray: " << (this->AnchorIdArray ? this->AnchorIdArray : "(none)") << "\n";
   os << indent << "OutputWeights: " << this->OutputWeights << "\n";
+  os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
   os << indent << "MergePoints: " << this->MergePoints << "\n";
   os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
   os << indent << "FreeComponents: " << (this->FreeComponents == FREE_FOLLOW ? "Follow" : "KeepAtRest") << "\n";

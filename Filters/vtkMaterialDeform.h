@@ -156,6 +156,17 @@ public:
   vtkGetMacro(MergeTolerance, double);
   ///@}
 
+  ///@{
+  /**
+   * The output points' precision, vtkAlgorithm::DesiredOutputPrecision: SINGLE_PRECISION,
+   * DOUBLE_PRECISION (default: the solve runs in double, and readers of OBJ and STL files
+   * give float points, whose rounding (1e-8 of the size) would hide the solve's accuracy) or
+   * DEFAULT_PRECISION (the input's type).
+   */
+  vtkSetClampMacro(OutputPointsPrecision, int, vtkAlgorithm::SINGLE_PRECISION, vtkAlgorithm::DEFAULT_PRECISION);
+  vtkGetMacro(OutputPointsPrecision, int);
+  ///@}
+
   enum FreeComponentsMode
   {
     FREE_FOLLOW = 0,
@@ -354,6 +365,7 @@ protected:
   bool MergePoints = true;
   double MergeTolerance = 1e-6;
   int FreeComponents = FREE_FOLLOW;
+  int OutputPointsPrecision = vtkAlgorithm::DOUBLE_PRECISION;
   int ActiveAnchor = -1;
   double ActiveAnchorRotation[3] = { 0, 0, 0 };
   double ActiveAnchorScale[3] = { 1, 1, 1 };

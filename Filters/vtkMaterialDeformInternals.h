@@ -67,8 +67,9 @@ struct Triangulation
 Triangulation Triangulate(vtkPolyData* input);
 
 /// Welds the input's points closer than tolerance x (bounding-box diagonal) into one vertex
-/// with vtkStaticPointLocator (merge false: the identity), rewrites the triangles in vertex
-/// ids and drops those whose corners merged.
+/// with vtkMergePoints and vtkStaticPointLocator (merge false: the identity), rewrites the
+/// triangles (tris as Triangulate made it, in point ids) in vertex ids and drops those whose
+/// corners merged.
 void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris);
 
 /// The connected components (of vertices) without an anchor that FreeComponents = Follow

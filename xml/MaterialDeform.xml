@@ -256,6 +256,18 @@
         <BooleanDomain name="bool"/>
         <Documentation>Also output cell data BlendWeights (one component per anchor) to see the propagation.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="OutputPointsPrecision" command="SetOutputPointsPrecision" number_of_elements="1"
+          default_values="1" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Single"/>
+          <Entry value="1" text="Double"/>
+          <Entry value="2" text="Same as input"/>
+        </EnumerationDomain>
+        <Documentation>
+          The precision of the output points. Double (default): the solve runs in double precision, and OBJ and STL
+          readers give float points whose rounding would hide it. Same as input: the input points' type.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>
@@ -352,6 +364,7 @@
       </PropertyGroup>
       <PropertyGroup label="Output">
         <Property name="OutputWeights"/>
+        <Property name="OutputPointsPrecision"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Material Deformation"/>
