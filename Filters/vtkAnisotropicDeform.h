@@ -4,7 +4,7 @@
  *
  * The anchors' rotations are decomposed into rotations about three orthonormal axes (the
  * AxesFrame, global X, Y, Z by default), and step 1 computes one set of blending weights per
- * axis from its own bending field (DESIGN.md section 6): a material can be stiff against
+ * axis from its own bending field (docs/method.md, Anisotropic bending): a material can be stiff against
  * twisting about one axis and flexible against bending about another. Everything else
  * (anchors, shear, pins, caching, messages) is vtkMaterialDeform's.
  *

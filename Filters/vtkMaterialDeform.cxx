@@ -566,7 +566,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     problem.pinned[a] = 1;
   }
 
-  // ---- stiffness (DESIGN.md section 2)
+  // ---- stiffness (docs/method.md, Stiffness rules)
   vtkDataArray* shearArray = nullptr;
   vtkDataArray* bendingArray = nullptr;
   int shearAssociation = 0, bendingAssociation = 0;
@@ -721,7 +721,7 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   {
     return false;
   }
-  // The drag search on the prepared deformer (DESIGN.md section 5); false after an error.
+  // The drag search on the prepared deformer (docs/method.md, Drag); false after an error.
   const auto solveDrag = [&](const Eigen::Matrix3d& axes, mdcore::DragResult& result)
   {
     const int d = this->DragAnchor;

@@ -23,17 +23,23 @@
  *
  * Stiffness: input array 0 is the shear stiffness (cell or point scalar), input array 1
  * the bending stiffness (cell scalar, cell 3-component "per face edge", or point scalar),
- * read as DESIGN.md section 2 says. Unset arrays mean 1 (bending falls back to shear).
+ * read by the stiffness rules of docs/method.md. Unset arrays mean 1 (bending falls back to shear).
  *
  * Output: the input with deformed points (same topology, all arrays passed), plus cell
  * data "AnchorId" (int, -1 for free cells) and, with OutputWeights on, cell data
  * "BlendWeights" (one component per anchor).
  *
- * @warning Caching: both factorizations depend only on the input mesh (points, cells,
- * arrays: its MTime), the selection, the region of interest, the stiffness array choices,
- * AnchorIdArray and the pinned set. Changing only AnchorRotations, AnchorScales or AnchorTranslations reuses
- * them: an update is a blend plus one 3-column back-substitution. GetFactorizationCount()
- * makes this observable.
+ * @warning Caching: both factorizations are kept while the cache key is unchanged. The key
+ * is what they depend on: the input's point coordinate array and its cell arrays (offsets
+ * and connectivity), the chosen stiffness arrays and the anchor-id array, each by object and
+ * MTime; the stiffness array choices; the selection and the region of interest (object and
+ * MTime); AnchorIdArray; the pinned set (with the drag anchor); MergePoints, MergeTolerance
+ * and FreeComponents. It leaves out the input data object's own MTime on purpose: ParaView
+ * shallow-copies the input on every execution, which changes that MTime while its arrays
+ * stay the same objects. Changing only AnchorRotations, AnchorScales, AnchorTranslations,
+ * the active anchor's box or the drag target reuses them: an update is a blend plus one
+ * 3-column back-substitution. GetFactorizationCount() makes this observable (see
+ * docs/method.md, What a factorization depends on).
  *
  * @sa vtkDeformPointSet vtkWarpVector vtkExtractSelection
  */
@@ -215,7 +221,7 @@ public:
 
   ///@{
   /**
-   * Drag-and-drop (DESIGN.md section 5). DragAnchor (default -1: off) is moved so that its
+   * Drag-and-drop (docs/method.md, Drag). DragAnchor (default -1: off) is moved so that its
    * centroid reaches TargetPosition, and its rotation (its AnchorRotations entry is ignored)
    * is the one that minimizes the Functional of the deformed mesh. The drag anchor is pinned
    * automatically (so changing DragAnchor re-prepares; moving the target is an update: each

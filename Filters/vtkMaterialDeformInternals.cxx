@@ -167,7 +167,7 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   // textured OBJ: one hash insertion per point); vtkStaticPointLocator::MergePoints (the
   // approach of vtkStaticCleanPolyData) then joins the distinct points within the tolerance.
   // Both keep the order of first occurrence, so a group's lowest-numbered point leads it.
-  // Three times faster than the tolerance search over every point (bench, torus soup rows).
+  // Much faster than the tolerance search over every point (the bench's torus soup rows).
   double bounds[6];
   input->GetPoints()->GetBounds(bounds);
   vtkNew<vtkPoints> distinct;

@@ -130,7 +130,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
 Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component);
 Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component);
 
-/// Bending per dual edge (DESIGN.md section 2) from a validated array: point data -> rule 2,
+/// Bending per dual edge (docs/method.md, Stiffness rules) from a validated array: point data -> rule 2,
 /// 3-component cell data with component < 0 -> rule 1 (per face edge), cell data -> rule 3.
 /// component >= 0 reads that component of a 3-component array as a scalar field.
 bool BendingFromArray(vtkDataArray* array,

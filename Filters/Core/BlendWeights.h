@@ -1,4 +1,5 @@
-// Step 1 (DESIGN.md section 3): bending-weighted harmonic blending weights on the dual graph.
+// Step 1 (docs/method.md, Step 1: blend weights): bending-weighted harmonic blending weights on
+// the dual graph.
 #pragma once
 
 #include "DualGraph.h"

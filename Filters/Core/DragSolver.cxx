@@ -28,7 +28,7 @@ std::string vec(const Eigen::Vector3d& v)
 
 constexpr double Infinity = std::numeric_limits<double>::infinity();
 
-/// The tie rule of section 5: lower energy; on a tie the smaller |θ|, then the smaller θ.
+/// The tie rule (docs/method.md, Drag): lower energy; on a tie the smaller |θ|, then the smaller θ.
 bool better(double energy, double theta, double bestEnergy, double bestTheta)
 {
   if (energy != bestEnergy)
@@ -71,7 +71,7 @@ double tetra_volume(const Points& X, const Faces& F, int f, const Eigen::Vector3
 /// ||S − I||²_F for the left polar decomposition T = S Q (Q a proper rotation), from the
 /// singular values σ0 <= σ1 <= σ2 of T: S has eigenvalues σ2, σ1 and ±σ0 (− when det T < 0:
 /// the reflection goes to the smallest singular direction, as polar_decomposition does).
-/// About 5x cheaper than forming S.
+/// Cheaper than forming S (no eigenvectors).
 double polar_stretch_distance2(const Eigen::Matrix3d& T)
 {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
@@ -160,7 +160,7 @@ void DragSolver::precompute(const MaterialDeformer& deformer)
     this->RestFrameInverse[s] = face_frame(a, b, c).inverse();
     this->RestVolume += tetra_volume(P.rest, P.faces, f, this->Apex);
   }
-  // The dual edges E of section 1 among the active non-degenerate faces.
+  // The dual edges E (docs/method.md, Notation) among the active non-degenerate faces.
   this->AngleEdge.clear();
   this->AngleBending.clear();
   this->RestAngle.clear();

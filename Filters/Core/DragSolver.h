@@ -1,4 +1,4 @@
-// Positional (drag) constraints, DESIGN.md section 5: the user moves one pinned anchor's
+// Positional (drag) constraints, docs/method.md, Drag: the user moves one pinned anchor's
 // centroid to a target and the solver picks the anchor's rotation that minimizes a functional
 // of the deformed mesh. Every evaluation is one blend + back-substitution on the deformer's
 // existing factorization: MaterialDeformer::deform with the drag anchor's transform set to
@@ -24,7 +24,7 @@
 
 namespace mdcore
 {
-/// How the 1-D search over the angle runs (DESIGN.md section 5).
+/// How the 1-D search over the angle runs (docs/method.md, Drag).
 enum class AngleSolver
 {
   BruteForce,   ///< bruteForceSamples evenly spaced angles over [angleMin, angleMax], both ends
@@ -35,7 +35,7 @@ enum class AngleSolver
 /// Which rotation axis the drag anchor turns about.
 enum class RotationAxisMode
 {
-  Auto,  ///< n = (p − c) × (g − c) (section 5); the fixed axis, with a warning, if collinear
+  Auto,  ///< n = (p − c) × (g − c) (docs/method.md, Drag); the fixed axis, with a warning, if collinear
   Fixed, ///< fixedAxis
   Free   ///< the full rotation vector (3 DOF): damped quasi-Newton from Auto's result, never worse
 };
@@ -136,7 +136,7 @@ private:
   std::vector<int> Face;
   std::vector<int> Slot;        ///< #F: index in Face, or -1
   std::vector<double> Shear;    ///< ψ_i
-  std::vector<double> RestArea; ///< ψ_i A_i
+  std::vector<double> RestArea; ///< A_i
   std::vector<Eigen::Matrix3d> RestFrameInverse;
   Eigen::Vector3d Apex = Eigen::Vector3d::Zero();
   double RestVolume = 0.0;

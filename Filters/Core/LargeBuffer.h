@@ -2,8 +2,8 @@
 //
 // Filling freshly allocated memory costs a page fault per 4 KiB page; on Linux with
 // transparent huge pages in "madvise" mode (a common default) a buffer can ask for 2 MiB pages
-// instead, which makes the first touch of a 100 MB factor many times cheaper (on the benchmark
-// machine, a virtual machine with expensive page faults, about 20 times: 3 ms per MB).
+// instead, which makes the first touch of a large factor much cheaper (most of all on virtual
+// machines, where page faults are expensive).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,5 @@
-// Learning bending and shear stiffness from example poses (DESIGN.md section 7).
+// Learning bending and shear stiffness from example poses (docs/method.md, Learning stiffness
+// from poses).
 //
 // Given a reference mesh and l >= 1 poses with the same triangles:
 //   T_si = Ṽ_si V_i⁻¹ (Sumner–Popović frames), T_si = S_si Q_si (left polar decomposition),
@@ -42,7 +43,8 @@ void polar_decomposition_svd(const Eigen::Matrix3d& T, Eigen::Matrix3d& S, Eigen
 /// O(n) (selection, not a full sort).
 double percentile(Eigen::VectorXd values, double q);
 
-/// Raw values to stiffness (DESIGN.md section 7): raw <= LearnRawZero counts as 0; values above the
+/// Raw values to stiffness (docs/method.md, Learning stiffness from poses): raw <= LearnRawZero
+/// counts as 0; values above the
 /// (100 − p)-th percentile are clamped to it; φ = 1 − (1 − ε) raw / max (max after clamping), so
 /// the result is in [ε, 1]; all 1 if every value is 0. p in [0, 100], ε in (0, 1].
 /// Same as scale_stiffness(raw, clamped_max(raw, p), epsilon).

@@ -1,4 +1,4 @@
-// The isotropic material-aware deformation of DESIGN.md sections 3-4 as a
+// The material-aware deformation of docs/method.md (steps 1 and 2) as a
 // precompute/solve pair: prepare() factors both systems once per anchor selection,
 // deform() is a blend plus back-substitution.
 #pragma once
@@ -11,7 +11,7 @@
 
 namespace mdcore
 {
-/// Everything a factorization depends on (DESIGN.md section 4).
+/// Everything a factorization depends on (docs/method.md, What a factorization depends on).
 struct DeformProblem
 {
   Points rest;                       ///< #V by 3 rest positions
@@ -25,7 +25,7 @@ struct DeformProblem
   std::vector<char> region;          ///< #F flags (region of interest), or empty for all faces
   std::vector<long long> faceLabel;  ///< #F ids used in messages (VTK cell ids), or empty
   std::vector<long long> pointLabel; ///< #V ids used in messages (VTK point ids), or empty
-  /// Anisotropic bending (DESIGN.md section 6): empty, or three #duals fields phi^1..3 > 0
+  /// Anisotropic bending (docs/method.md, Anisotropic bending): empty, or three #duals fields phi^1..3 > 0
   /// against rotation about the three axes of the frame given to deform().
   std::vector<Eigen::VectorXd> axisBending;
 
@@ -74,8 +74,9 @@ public:
     const std::vector<AnchorTransform>& transforms,
     Points& out);
 
-  /// Per-face log transforms blended from the anchors' (DESIGN.md section 3; section 6 with
-  /// anisotropic bending, the rotations decomposed along the rows of axes).
+  /// Per-face log transforms blended from the anchors' (docs/method.md, Log-domain blending;
+  /// with anisotropic bending the rotations are decomposed along the rows of axes, as in
+  /// docs/method.md, Anisotropic bending).
   void blend(const std::vector<LogTransform>& anchorLog,
     std::vector<LogTransform>& faceLog,
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity()) const;
@@ -106,7 +107,7 @@ public:
   SparseMatrix positionMatrix() const;
 
 private:
-  /// Step 2 of prepare() (DESIGN.md section 4): point roles, normal matrix, factorization.
+  /// Step 2 of prepare() (docs/method.md, Step 2): point roles, normal matrix, factorization.
   /// step(fraction of this step) returns false to abort.
   Report prepare_positions(const std::function<bool(double)>& step);
   /// solve_positions with logOf(faces, count, rx, ry, rz, logScale): the log transforms of

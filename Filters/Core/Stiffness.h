@@ -1,4 +1,4 @@
-// Stiffness fields read as DESIGN.md section 2 says: bending per dual edge, shear per face.
+// Stiffness fields read by the stiffness rules of docs/method.md: bending per dual edge, shear per face.
 #pragma once
 
 #include "DualGraph.h"

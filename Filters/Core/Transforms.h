@@ -1,4 +1,5 @@
-// Anchor transforms and their log-domain blend (DESIGN.md section 3, Alexa's linear combination).
+// Anchor transforms and their log-domain blend (docs/method.md, Log-domain blending; Alexa's
+// linear combination).
 #pragma once
 
 #include "MeshTypes.h"

@@ -11,7 +11,7 @@ add_test(NAME Bench.Smoke COMMAND bench --max-faces 3000 --updates 2)
 add_executable(bench_learn bench_learn.cxx)
 target_link_libraries(bench_learn PRIVATE MaterialDeformCore)
 
-# Drag solver (section 5) on the cat: one drag update per solver and functional.
+# Drag solver (docs/method.md, Drag) on the cat: one drag update per solver and functional.
 add_executable(bench_drag bench_drag.cxx)
 target_link_libraries(bench_drag PRIVATE MaterialDeformCore)
 

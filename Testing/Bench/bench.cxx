@@ -578,7 +578,7 @@ int run_aniso_case(const std::string& spec, int updates)
   return 0;
 }
 
-/// Region of interest (DESIGN.md section 4): a compact patch of `percent` % of the faces
+/// Region of interest (docs/method.md, Region of interest): a compact patch of `percent` % of the faces
 /// around the face of largest centroid x, with one anchor (a small patch at its centre,
 /// rotated; the region's boundary holds the rest). Prints key=value lines like run_case.
 int run_region_case(const std::string& spec, double percent, int updates)
@@ -1020,7 +1020,7 @@ int main(int argc, char** argv)
     std::cout << line << std::endl;
   }
 
-  // Anisotropic bending (DESIGN.md section 6) against isotropic, built-in backend.
+  // Anisotropic bending (docs/method.md, Anisotropic bending) against isotropic, built-in backend.
   std::cout << "\nAnisotropic (three per-axis bending fields) vs isotropic, same mesh and anchors, one process "
                "per row;\nprep = median of 2 warm prepare() calls of each (alternating), update = median of "
             << updates << " deform() calls of each\n(contract: aniso prep <= 3.5x, update <= 1.5x)\n\n";

@@ -1,4 +1,4 @@
-// Benchmark of the drag solver (DESIGN.md section 5) on Sumner's cat (14,410 faces): one
+// Benchmark of the drag solver (docs/method.md, Drag) on Sumner's cat (14,410 faces): one
 // interactive drag update = the angle search, each evaluation a blend + back-substitution on the
 // existing factor plus the functional. Anchor 0 (pinned at rest): the faces nearest the lowest
 // point (a paw); anchor 1 (dragged): the faces nearest the point of largest z; m / 200 faces

@@ -1,4 +1,5 @@
-// Benchmark of LearnStiffness in the VTK-free core (DESIGN.md section 7): the Sumner cat with its
+// Benchmark of LearnStiffness in the VTK-free core (docs/method.md, Learning stiffness from
+// poses): the Sumner cat with its
 // 9 poses (target: < 200 ms), and synthetic tubes to show the cost is linear in faces and poses.
 // Build in Release; run by hand: bench_learn [--data DIR] [--repeat N] [--threads T].
 // Build rule (Testing/Bench/CMakeLists.txt):

@@ -1,4 +1,4 @@
-// Step 1 (DESIGN.md section 3): blend weights on the dual graph.
+// Step 1 (docs/method.md, Step 1: blend weights): blend weights on the dual graph.
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Drag (positional constraint) solver, DESIGN.md section 5: the paper's Fig. 5/6 bends, the
+// Drag (positional constraint) solver, docs/method.md, Drag: the paper's Fig. 5/6 bends, the
 // Fig. 7 functional comparison, the Fig. 9 solver agreement, the functionals' definitions,
 // the axis rule, caching (no refactorization), determinism and validation.
 #include "DragSolver.h"
@@ -18,7 +18,8 @@ constexpr double Deg = M_PI / 180.0;
 
 // The paper's bar: 10 x 1 x 1, 40 x 4 x 4 cells (1344 faces); anchor 0 the x = 0 end cap
 // (pinned at rest), anchor 1 the x = 10 end cap (the drag anchor, pinned). psiBase, psiTip:
-// shear of the faces in the half x < 5 and x > 5; bending from shear (section 2 rule 3).
+// shear of the faces in the half x < 5 and x > 5; bending from shear (rule 3 of
+// docs/method.md, Stiffness rules, applied to the shear).
 struct Bar
 {
   static constexpr double L = 10.0;

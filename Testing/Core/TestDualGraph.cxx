@@ -1,4 +1,4 @@
-// dual_edges and dual_edge_count_per_slot (DESIGN.md section 1).
+// dual_edges and dual_edge_count_per_slot (docs/method.md, Notation).
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>

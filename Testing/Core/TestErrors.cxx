@@ -1,4 +1,4 @@
-// Validation: every failure names its culprit (DESIGN.md sections 1 and 4).
+// Validation: every failure names its culprit (docs/method.md, Validation).
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// Learning stiffness from poses (DESIGN.md section 7): the building blocks (frame, polar
-// decomposition, numpy percentile, scaling), then the results the issue asks for on a
+// Learning stiffness from poses (docs/method.md, Learning stiffness from poses): the building
+// blocks (frame, polar decomposition, numpy percentile, scaling), then the expected results on a
 // synthetic articulated finger: joints learn low bending, rigid segments stay at 1, stretched
 // faces learn low shear, rigid/scaled poses learn nothing, and deforming with the learned
 // fields concentrates the rotation at the joints.
@@ -383,7 +383,8 @@ TEST(LearnStiffness, FingerJointsLearnLowBendingSegmentsStayRigid)
   std::printf("finger shear: joint band max %.4f, segments min %.17g\n", bandShearMax, restShearMin);
   EXPECT_EQ(restShearMin, 1.0);
   EXPECT_LT(bandShearMax, 1.0);
-  // The per-face-edge layout reads back exactly (DESIGN.md section 2 rule 1, manifold mesh).
+  // The per-face-edge layout reads back exactly (rule 1 of docs/method.md, Stiffness rules;
+  // manifold mesh).
   const Eigen::VectorXd back = bending_from_face_edges(L.duals, L.bendingFaceEdges);
   EXPECT_EQ(back, L.bending);
   // Points: mean of incident dual edges; the joints' rings are low, a segment's middle ring 1.

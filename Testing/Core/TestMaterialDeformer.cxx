@@ -592,7 +592,7 @@ TEST(MaterialDeformer, AbortFromProgressLeavesTheDeformerUnprepared)
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
 }
 
-// DESIGN.md section 6: with phi^1 = phi^2 = phi^3 = phi the anisotropic deformation is the
+// docs/method.md, Anisotropic bending: with phi^1 = phi^2 = phi^3 = phi the anisotropic deformation is the
 // isotropic one, in any frame; the three axes share one symbolic analysis.
 TEST(MaterialDeformer, AnisotropicWithEqualFieldsIsIsotropic)
 {

@@ -1,7 +1,7 @@
 // MaterialDeformer against an independent dense implementation written straight from
-// DESIGN.md sections 1, 3 and 4: brute-force dual graph, dense Laplacian for step 1, and
-// step 2 as a dense least-squares problem built from its residuals
-// sqrt(psi_i) (E~_i E_i^+ - T_i E_i E_i^+), pinned points eliminated, and the free
+// docs/method.md (Notation, Step 1, Log-domain blending, Step 2): brute-force dual graph,
+// dense Laplacian for step 1, and step 2 as a dense least-squares problem built from its
+// residuals sqrt(psi_i) (E~_i E_i^+ - T_i E_i E_i^+), pinned points eliminated, and the free
 // translation fixed by a Lagrange multiplier on the lowest-numbered anchor's centroid.
 #include "TestHelpers.h"
 
@@ -264,7 +264,7 @@ Reference reference_deform(const Points& rest,
   return ref;
 }
 
-/// DESIGN.md section 4's region of interest, by its definition: the reference on the
+/// The region of interest by its definition (docs/method.md, Region of interest): the reference on the
 /// sub-mesh of the region's faces (its dual pairs, its anchor faces), with the region's
 /// boundary points (also on faces outside it) and the points of no region face fixed at rest.
 Reference reference_deform_region(const Points& rest,

@@ -1,4 +1,4 @@
-// Stiffness rules of DESIGN.md section 2.
+// The stiffness rules (docs/method.md, Stiffness rules).
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>

@@ -7,7 +7,8 @@
 //
 // Measured: each lattice cross-section's best-fit rotation (Kabsch on its points, rest to
 // deformed), as a rotation vector in the global frame, whose x component is the twist and z
-// component the bend (the method blends exactly these components, DESIGN.md section 6).
+// component the bend (the method blends exactly these components: docs/method.md,
+// Anisotropic bending).
 // Asserted: per region (left, centre, right third) the share of the total twist and bend.
 #include "FigureTestUtils.h"
 

@@ -1,4 +1,4 @@
-"""Drag and drop through the MaterialDeform proxy (DESIGN.md section 5): a strip pinned at one
+"""Drag and drop through the MaterialDeform proxy (docs/method.md, Drag): a strip pinned at one
 end, its other end pulled along an arc; the rotation found has the sign and rough size of the
 bend; the anchor's centroid lands on the target; moving the target reuses the
 factorizations; the solvers agree; field data DragAngle/DragEvaluations; bad input."""

@@ -54,7 +54,7 @@ check(A["point:BendingStiffness"].shape == (len(V),), "point BendingStiffness: 1
 check("cell:AnchorId" in A, "the reference's own arrays are passed through")
 check(out.GetCellData().GetArray("BendingStiffness").GetDataType() == 11, "stiffness arrays are double")
 
-# Per dual edge, rule 1: mean of the two faces' slots (DESIGN.md section 2).
+# Per dual edge, rule 1: mean of the two faces' slots (docs/method.md, Stiffness rules).
 f0, s0, f1, s1, ea, eb = L.dual_edges(F)
 B = A["cell:BendingStiffness"]
 phi = 0.5 * (B[f0, s0] + B[f1, s1])
