@@ -1,5 +1,7 @@
 #include "vtkLearnStiffness.h"
 
+#include "vtkMaterialDeformInternals.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -144,35 +146,65 @@ mdcore::Points PointsOf(vtkPolyData* mesh)
   return P;
 }
 
+/// A cell array from per-triangle values: row f goes to cell cellOfTriangle[f].
 vtkSmartPointer<vtkDoubleArray> CellArray(const char* name,
   int components,
   vtkIdType numCells,
-  vtkIdType offset,
+  const std::vector<vtkIdType>& cellOfTriangle,
   const Eigen::Ref<const Eigen::MatrixXd>& values)
 {
   auto a = vtkSmartPointer<vtkDoubleArray>::New();
   a->SetName(name);
   a->SetNumberOfComponents(components);
   a->SetNumberOfTuples(numCells);
-  a->Fill(1.0); // vertices and lines: stiffness 1
+  a->Fill(1.0); // vertices, lines and triangles whose corners merged: stiffness 1
   for (Eigen::Index f = 0; f < values.rows(); ++f)
   {
     for (int c = 0; c < components; ++c)
     {
-      a->SetTypedComponent(offset + f, c, values(f, c));
+      a->SetTypedComponent(cellOfTriangle[f], c, values(f, c));
     }
   }
   return a;
+}
+
+/// Whether the welding can run on the reference: every point finite and every triangle
+/// naming existing points (otherwise the learner reports the first culprit, unwelded).
+bool Weldable(vtkPolyData* mesh, const mdcore::Faces& faces)
+{
+  const vtkIdType n = mesh->GetNumberOfPoints();
+  if (faces.size() > 0 && (faces.minCoeff() < 0 || faces.maxCoeff() >= n))
+  {
+    return false;
+  }
+  vtkDataArray* data = mesh->GetPoints()->GetData();
+  double x[3];
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    data->GetTuple(p, x);
+    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+    {
+      return false;
+    }
+  }
+  return true;
 }
 } // namespace
 
 struct vtkLearnStiffness::Internals
 {
   mdcore::StiffnessLearner learner;
-  mdcore::Faces faces;
+  mdcore::Faces faces; ///< the reference's triangles in point ids (the poses must have them)
   vtkIdType cellOffset = 0;
+  /// The welded reference: triangles in vertex ids (those whose corners merged dropped), the
+  /// cell of each, and the point groups (MergePoints).
+  vtkMaterialDeformDetail::Triangulation tris;
+  /// tris.faces with each vertex written as its first point: what the learner sees. The
+  /// learner gets every input point (the others are unused), so its messages and its point
+  /// and dual-edge numbering are in input point ids.
+  mdcore::Faces learnFaces;
   vtkMaterialDeformParallel::LearnState parallel; // MPI: the gathered reference (rank 0)
-  bool serialPass = false;                         // MPI: rank 0 runs the serial pass on it
+  bool serialPass = false;                        // MPI: rank 0 runs the serial pass on it
 };
 
 vtkLearnStiffness::vtkLearnStiffness()
@@ -331,7 +363,12 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
       I.serialPass = false;
       return result;
     };
-    return I.parallel.Execute(this, this->Controller, request, inputVector, outputVector, serial,
+    return I.parallel.Execute(this,
+      this->Controller,
+      request,
+      inputVector,
+      outputVector,
+      serial,
       { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
   }
   vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
@@ -409,10 +446,53 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
         reference->GetNumberOfLines(),
         " lines): nothing to learn."));
     }
+    if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
+    {
+      return fail(Cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
+    }
     if (connections == 0)
     {
       return fail("No poses: connect at least one pose to the Poses input (several connections, or one source with "
                   "time steps).");
+    }
+    // Weld coincident points (the groups then hold for every pose). A non-finite point or a
+    // triangle naming a missing point: no welding, the learner names the culprit below.
+    vtkMaterialDeformDetail::Triangulation& T = I.tris;
+    T = vtkMaterialDeformDetail::Triangulation();
+    T.faces = I.faces;
+    T.cellOfTriangle.resize(static_cast<size_t>(I.faces.rows()));
+    for (size_t f = 0; f < T.cellOfTriangle.size(); ++f)
+    {
+      T.cellOfTriangle[f] = I.cellOffset + static_cast<vtkIdType>(f);
+    }
+    vtkMaterialDeformDetail::WeldPoints(
+      reference, this->MergePoints && Weldable(reference, I.faces), this->MergeTolerance, T);
+    if (T.faces.rows() == 0)
+    {
+      return fail(Cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
+        T.numCollapsed,
+        " triangles): nothing to learn; lower MergeTolerance or turn MergePoints off."));
+    }
+    if (T.numCollapsed > 0)
+    {
+      vtkWarningMacro(<< T.numCollapsed << " triangles of the reference have two corners merged by MergePoints (the "
+                      << "first is cell " << T.firstCollapsedCell
+                      << "): they are left out of the learning and get stiffness 1.");
+    }
+    if (T.weld.identity)
+    {
+      I.learnFaces = T.faces; // as read (the learner checks the point ids)
+    }
+    else
+    {
+      I.learnFaces.resize(T.faces.rows(), 3);
+      for (Eigen::Index f = 0; f < T.faces.rows(); ++f)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          I.learnFaces(f, c) = static_cast<int>(T.weld.firstPoint[T.faces(f, c)]);
+        }
+      }
     }
     mdcore::LearnOptions options;
     options.percentile = this->Percentile;
@@ -424,12 +504,8 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
         [](Eigen::Index n, Eigen::Index grain, const std::function<void(Eigen::Index, Eigen::Index)>& body)
       { vtkSMPTools::For(0, n, grain, [&body](vtkIdType begin, vtkIdType end) { body(begin, end); }); };
     }
-    std::vector<long long> labels(static_cast<size_t>(I.faces.rows()));
-    for (size_t f = 0; f < labels.size(); ++f)
-    {
-      labels[f] = I.cellOffset + static_cast<long long>(f);
-    }
-    const mdcore::Report report = I.learner.begin(PointsOf(reference), I.faces, options, labels);
+    const std::vector<long long> labels(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
+    const mdcore::Report report = I.learner.begin(PointsOf(reference), I.learnFaces, options, labels);
     if (!report.ok)
     {
       return fail(Sentence(report.error));
@@ -555,34 +631,40 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   this->UpdateProgress(0.92);
 
   const vtkIdType numCells = reference->GetNumberOfCells();
-  const vtkIdType offset = I.cellOffset;
+  const std::vector<vtkIdType>& cellOf = I.tris.cellOfTriangle;
   output->ShallowCopy(reference);
   vtkCellData* cd = output->GetCellData();
-  cd->AddArray(CellArray("ShearStiffness", 1, numCells, offset, L.shear));
-  cd->AddArray(CellArray("BendingStiffness", 3, numCells, offset, L.bendingFaceEdges));
+  cd->AddArray(CellArray("ShearStiffness", 1, numCells, cellOf, L.shear));
+  cd->AddArray(CellArray("BendingStiffness", 3, numCells, cellOf, L.bendingFaceEdges));
   const char* axisNames[3] = { "BendingStiffnessX", "BendingStiffnessY", "BendingStiffnessZ" };
   if (this->Anisotropic)
   {
     for (int a = 0; a < 3; ++a)
     {
-      cd->AddArray(CellArray(axisNames[a], 3, numCells, offset, L.bendingAxisFaceEdges[a]));
+      cd->AddArray(CellArray(axisNames[a], 3, numCells, cellOf, L.bendingAxisFaceEdges[a]));
     }
   }
+  // Every point of a group gets the value of its group (held by the group's first point).
+  const vtkMaterialDeformDetail::Welding& weld = I.tris.weld;
   vtkNew<vtkDoubleArray> pointBending;
   pointBending->SetName("BendingStiffness");
   pointBending->SetNumberOfTuples(L.pointBending.size());
-  std::copy(L.pointBending.data(), L.pointBending.data() + L.pointBending.size(), pointBending->GetPointer(0));
+  for (vtkIdType p = 0; p < pointBending->GetNumberOfTuples(); ++p)
+  {
+    pointBending->SetValue(p, L.pointBending[weld.firstPoint[weld.vertexOfPoint[p]]]);
+  }
   output->GetPointData()->AddArray(pointBending);
 
-  // Port 1: every mesh edge once (sorted by point pair), value = mean of its dual edges, 1 on
-  // boundary edges. dual_edges orders by (smaller point, larger point), the same order.
+  // Port 1: every (welded) mesh edge once, between the groups' first points (sorted by that
+  // point pair), value = mean of its dual edges, 1 on boundary edges. dual_edges orders by
+  // (smaller point, larger point), the same order.
   std::vector<std::pair<int, int>> meshEdges;
-  meshEdges.reserve(static_cast<size_t>(I.faces.rows()) * 3);
-  for (Eigen::Index f = 0; f < I.faces.rows(); ++f)
+  meshEdges.reserve(static_cast<size_t>(I.learnFaces.rows()) * 3);
+  for (Eigen::Index f = 0; f < I.learnFaces.rows(); ++f)
   {
     for (int c = 0; c < 3; ++c)
     {
-      const int a = I.faces(f, c), b = I.faces(f, (c + 1) % 3);
+      const int a = I.learnFaces(f, c), b = I.learnFaces(f, (c + 1) % 3);
       meshEdges.emplace_back(std::min(a, b), std::max(a, b));
     }
   }
@@ -642,6 +724,8 @@ void vtkLearnStiffness::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Percentile: " << this->Percentile << "\n";
   os << indent << "Epsilon: " << this->Epsilon << "\n";
   os << indent << "Anisotropic: " << this->Anisotropic << "\n";
+  os << indent << "MergePoints: " << this->MergePoints << "\n";
+  os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
   os << indent << "NumberOfPosesLearned: " << this->NumberOfPosesLearned << "\n";
   os << indent << "CurrentTimeIndex: " << this->CurrentTimeIndex << "\n";
   os << indent << "InSequence: " << this->InSequence << "\n";

@@ -3,7 +3,7 @@
  * @brief   learn bending and shear stiffness of a triangle mesh from example poses
  *
  * vtkLearnStiffness implements the learning step of Popa, Julius and Sheffer ("Interactive
- * and Linear Material Aware Deformations", DESIGN.md section 7). For every face i and pose s
+ * and Linear Material Aware Deformations"; docs/method.md, Learning stiffness from poses). For every face i and pose s
  * it takes the Sumner-Popovic deformation gradient T_si = Ṽ_si V_i⁻¹ and its polar
  * decomposition T_si = S_si Q_si; the raw bending of a dual edge (i, j) is
  * max_s ||Q_si − Q_sj||²_F, the raw shear of a face max_s ||S_si − I||²_F. Raw values above
@@ -28,6 +28,9 @@
  * isotropic field's scale. Output port 1: the mesh edges as line cells with cell data
  * "BendingStiffness" (and X/Y/Z with Anisotropic), 1 on boundary edges, for display.
  *
+ * Coincident points (MergePoints, MergeTolerance) are one vertex: the reference's points are
+ * welded with vtkStaticPointLocator, and every pose is read through the reference's groups.
+ *
  * Errors (no output, never partial arrays): an empty or non-triangle reference, a degenerate
  * reference face, no pose, a pose with another point count, other triangles or a non-finite
  * point, a time step that does not load; each message names the pose ("pose 2", or "time 0.5
@@ -41,8 +44,9 @@
  * triangles (an edge on two ranks' pieces is on both). See vtkMaterialDeformParallel.h.
  *
  * @warning The reference and the poses must come from different pipeline outputs in temporal
- * mode (one output cannot hold two times at once). Changing Percentile, Epsilon or Anisotropic
- * re-learns from all poses (linear in poses and faces; the cat with 9 poses takes ~60 ms).
+ * mode (one output cannot hold two times at once). Changing Percentile, Epsilon, Anisotropic,
+ * MergePoints or MergeTolerance re-learns from all poses (linear in poses and faces; the README
+ * and bench_learn give timings).
  *
  * @sa vtkMaterialDeform vtkTemporalStatistics
  */
@@ -99,6 +103,33 @@ public:
   vtkBooleanMacro(Anisotropic, bool);
   ///@}
 
+  ///@{
+  /**
+   * Treat reference points closer than MergeTolerance as one vertex (default on), so the
+   * seams of textured OBJ files (ParaView's OBJ reader makes one point per vertex and texture
+   * coordinate), triangle soups and meshes split into patches learn as one surface: the dual
+   * edges cross the seams. The groups are found on the reference and applied to every pose (a
+   * group's vertex is at its lowest-numbered point, in the reference and in each pose; a pose
+   * that moves a group's points apart is still learned from the reference's groups). Triangles
+   * whose corners merge are left out of the learning (a warning names them) and get stiffness
+   * 1. The outputs keep the reference's points and cells: every point of a group gets the
+   * group's point value; the Edges output has every welded edge once (between the groups'
+   * first points). Off: every point is its own vertex.
+   */
+  vtkSetMacro(MergePoints, bool);
+  vtkGetMacro(MergePoints, bool);
+  vtkBooleanMacro(MergePoints, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The merge distance of MergePoints as a fraction of the reference's bounding-box diagonal,
+   * like vtkCleanPolyData's Tolerance (default 1e-6; 0 merges exactly coincident points only).
+   */
+  vtkSetClampMacro(MergeTolerance, double, 0.0, 1.0);
+  vtkGetMacro(MergeTolerance, double);
+  ///@}
+
   /**
    * Number of poses the last successful execution learned from (0 after an error).
    */
@@ -131,6 +162,8 @@ protected:
   double Percentile = 1.0;
   double Epsilon = 0.01;
   bool Anisotropic = false;
+  bool MergePoints = true;
+  double MergeTolerance = 1e-6;
   int NumberOfPosesLearned = 0;
   int CurrentTimeIndex = 0;   // temporal mode: the step this pass reads
   bool InSequence = false;    // temporal mode: CONTINUE_EXECUTING was returned

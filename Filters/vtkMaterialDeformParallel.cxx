@@ -55,6 +55,16 @@ std::vector<vtkIdType> GlobalPointIds(vtkMultiProcessController* controller, vtk
   int have = (n == 0 || given) ? 1 : 0, all = 0;
   controller->AllReduce(&have, &all, 1, vtkCommunicator::MIN_OP);
   std::vector<vtkIdType> ids(static_cast<size_t>(n));
+  // A reader that does not split its data (OBJ, a single-piece file) leaves every rank but
+  // one empty: its local numbering is global, and vtkGenerateGlobalIds (ParaView 5.11)
+  // double-frees when a rank has no points.
+  int nonEmpty = n > 0 ? 1 : 0, ranksWithPoints = 0;
+  controller->AllReduce(&nonEmpty, &ranksWithPoints, 1, vtkCommunicator::SUM_OP);
+  if (!all && ranksWithPoints <= 1)
+  {
+    std::iota(ids.begin(), ids.end(), vtkIdType(0));
+    return ids;
+  }
   if (!all)
   {
     // vtkGenerateGlobalIds is collective: every rank runs it, also an empty one. Pieces may

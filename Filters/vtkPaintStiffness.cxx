@@ -38,7 +38,8 @@ struct vtkPaintStiffness::Internals
 {
   // Girth cache: the point and cell arrays it was computed from, by (object, MTime).
   std::vector<std::pair<const void*, vtkMTimeType>> girthKey;
-  Eigen::VectorXd girth; // #V
+  double girthMerge = -2.0; // MergeTolerance of the cached girth, -1 with MergePoints off
+  Eigen::VectorXd girth;    // per vertex (welded points)
 };
 
 vtkPaintStiffness::vtkPaintStiffness()
@@ -89,11 +90,50 @@ int vtkPaintStiffness::RequestUpdateExtent(vtkInformation*, vtkInformationVector
 
 namespace
 {
-/// The value of `array` for every point (or cell) of the association `to`, from its own
-/// association `from`: as is, the mean of a cell's points, or the mean of a point's cells.
-Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mesh)
+/// Per vertex (group of welded points): the value of its points if they all agree (bit for
+/// bit), else their mean; `differing` gets the first point of each group that disagreed.
+Eigen::VectorXd GroupValues(const Eigen::VectorXd& perPoint, const Welding& weld, mdcore::IdSample* differing)
+{
+  if (weld.identity)
+  {
+    return perPoint;
+  }
+  const Eigen::Index nv = weld.NumberOfVertices();
+  Eigen::VectorXd value(nv), sum = Eigen::VectorXd::Zero(nv), count = Eigen::VectorXd::Zero(nv);
+  std::vector<char> differs(static_cast<size_t>(nv), 0);
+  for (Eigen::Index v = 0; v < nv; ++v)
+  {
+    value[v] = perPoint[weld.firstPoint[v]];
+  }
+  for (Eigen::Index p = 0; p < perPoint.size(); ++p)
+  {
+    const int v = weld.vertexOfPoint[p];
+    sum[v] += perPoint[p];
+    count[v] += 1.0;
+    differs[v] |= perPoint[p] != value[v] ? 1 : 0;
+  }
+  for (Eigen::Index v = 0; v < nv; ++v)
+  {
+    if (differs[v])
+    {
+      value[v] = sum[v] / count[v];
+      if (differing)
+      {
+        differing->add(weld.firstPoint[v]);
+      }
+    }
+  }
+  return value;
+}
+
+/// The value of `array` (point values: one per input point) for every element of the
+/// association `to` (cells, or vertices of the welding), from its own association `from`: as
+/// is (points to vertices: GroupValues), the mean of a cell's points, or the mean of the cells
+/// that use any point of a vertex.
+Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mesh, const Welding& weld)
 {
   const vtkIdType numPoints = mesh->GetNumberOfPoints(), numCells = mesh->GetNumberOfCells();
+  const Eigen::Index numVertices = weld.NumberOfVertices();
   if (from == to)
   {
     Eigen::VectorXd v(array->GetNumberOfTuples());
@@ -101,7 +141,7 @@ Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mes
     {
       v[i] = array->GetComponent(i, 0);
     }
-    return v;
+    return from == vtkDataObject::FIELD_ASSOCIATION_POINTS ? GroupValues(v, weld, nullptr) : v;
   }
   vtkNew<vtkIdList> ids;
   if (to == vtkDataObject::FIELD_ASSOCIATION_CELLS)
@@ -112,27 +152,34 @@ Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mes
       mesh->GetCellPoints(c, ids);
       for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
       {
-        v[c] += array->GetComponent(ids->GetId(k), 0) / ids->GetNumberOfIds();
+        const vtkIdType p = ids->GetId(k);
+        v[c] += (p >= 0 && p < numPoints ? array->GetComponent(p, 0) : 0.0) / ids->GetNumberOfIds();
       }
     }
     return v;
   }
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(numPoints), count = Eigen::VectorXd::Zero(numPoints);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(numVertices), count = Eigen::VectorXd::Zero(numVertices);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     mesh->GetCellPoints(c, ids);
     const double value = array->GetComponent(c, 0);
     for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
     {
-      sum[ids->GetId(k)] += value;
-      count[ids->GetId(k)] += 1;
+      const vtkIdType p = ids->GetId(k);
+      if (p < 0 || p >= numPoints)
+      {
+        continue; // a vertex or line cell naming a missing point (triangles are checked)
+      }
+      const int v = weld.vertexOfPoint[p];
+      sum[v] += value;
+      count[v] += 1;
     }
   }
-  // Points in no cell get the mean of all cells.
+  // Vertices in no cell get the mean of all cells.
   const double mean = numCells > 0 ? sum.sum() / std::max(1.0, count.sum()) : 1.0;
-  for (vtkIdType p = 0; p < numPoints; ++p)
+  for (Eigen::Index v = 0; v < numVertices; ++v)
   {
-    sum[p] = count[p] > 0 ? sum[p] / count[p] : mean;
+    sum[v] = count[v] > 0 ? sum[v] / count[v] : mean;
   }
   return sum;
 }
@@ -204,6 +251,11 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
     vtkErrorMacro("Falloff is " << this->Falloff << ": it must be a finite distance >= 0.");
     return 0;
   }
+  if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
+  {
+    vtkErrorMacro("MergeTolerance is " << this->MergeTolerance << ": it must be a fraction in [0, 1].");
+    return 0;
+  }
   if (this->Source != CONSTANT)
   {
     for (double s : this->StiffnessRange)
@@ -218,16 +270,15 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   }
 
   // ---- mesh
-  const Triangulation tris = Triangulate(input);
-  const int m = static_cast<int>(tris.faces.rows());
-  if (m == 0)
+  Triangulation tris = Triangulate(input);
+  if (tris.faces.rows() == 0)
   {
     vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
                                                                      << input->GetNumberOfLines()
                                                                      << " lines): nothing to paint.");
     return 0;
   }
-  for (int f = 0; f < m; ++f)
+  for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
   {
     for (int c = 0; c < 3; ++c)
     {
@@ -242,18 +293,41 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   vtkNew<vtkPolyData> mesh; // for cell point queries without building links on the input
   mesh->ShallowCopy(input);
   const vtkIdType n = input->GetNumberOfPoints(), numCells = input->GetNumberOfCells();
-  const vtkIdType k = cells ? numCells : n;
-  mdcore::Points V(n, 3);
   for (vtkIdType p = 0; p < n; ++p)
   {
-    input->GetPoint(p, V.row(p).data());
-    if (!V.row(p).allFinite())
+    double x[3];
+    input->GetPoint(p, x);
+    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
     {
-      vtkErrorMacro("Input point " << p << " is not finite (" << V(p, 0) << " " << V(p, 1) << " " << V(p, 2)
+      vtkErrorMacro("Input point " << p << " is not finite (" << x[0] << " " << x[1] << " " << x[2]
                                    << "): PaintStiffness needs finite coordinates (fix or remove that point).");
       return 0;
     }
   }
+
+  // ---- coincident points -> one vertex: the distances, the falloff and the girth cross seams.
+  // Point values live on vertices (nv) and are written to every point of a vertex at the end.
+  const Triangulation unwelded = tris; // every triangle, in point ids (collapsed cells' distances)
+  WeldPoints(input, this->MergePoints, this->MergeTolerance, tris);
+  const Welding& weld = tris.weld;
+  const int m = static_cast<int>(tris.faces.rows());
+  if (m == 0)
+  {
+    vtkErrorMacro("Every triangle of the input has two corners within MergeTolerance of each other ("
+                  << tris.numCollapsed
+                  << " triangles): nothing to paint; lower MergeTolerance or turn MergePoints off.");
+    return 0;
+  }
+  if (tris.numCollapsed > 0)
+  {
+    vtkWarningMacro(<< tris.numCollapsed << " triangles have two corners merged by MergePoints (the first is cell "
+                    << tris.firstCollapsedCell
+                    << "): the distances leave them out, their cells take the distance of their corners.");
+  }
+  const vtkIdType nv = weld.NumberOfVertices();
+  const vtkIdType k = cells ? numCells : nv;  // painted elements: cells or vertices
+  const vtkIdType kIn = cells ? numCells : n; // the array's tuples: cells or points
+  const mdcore::Points V = VertexPositions(input->GetPoints(), weld);
 
   // ---- selection -> triangles
   std::vector<char> selectedTriangles(static_cast<size_t>(m), selection ? 0 : 1);
@@ -328,22 +402,32 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
                                  "ArrayName).");
       return 0;
     }
-    if (values->GetNumberOfTuples() != k)
+    if (values->GetNumberOfTuples() != kIn)
     {
       vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
-                              << values->GetNumberOfTuples() << " tuples; the input has " << k << " " << where
+                              << values->GetNumberOfTuples() << " tuples; the input has " << kIn << " " << where
                               << "s: it cannot be painted (choose another ArrayName).");
       return 0;
     }
-    for (vtkIdType i = 0; i < k; ++i)
+    Eigen::VectorXd given(kIn);
+    for (vtkIdType i = 0; i < kIn; ++i)
     {
-      old[i] = values->GetComponent(i, 0);
-      if (!(std::isfinite(old[i]) && old[i] > 0.0))
+      given[i] = values->GetComponent(i, 0);
+      if (!(std::isfinite(given[i]) && given[i] > 0.0))
       {
-        vtkErrorMacro("Array '" << name << "' has the value " << old[i] << " at " << where << " " << i
+        vtkErrorMacro("Array '" << name << "' has the value " << given[i] << " at " << where << " " << i
                                 << "; stiffness must be a finite number > 0.");
         return 0;
       }
+    }
+    mdcore::IdSample differing;
+    old = cells ? given : GroupValues(given, weld, &differing);
+    if (!differing.empty())
+    {
+      vtkWarningMacro(
+        "Array '" << name << "' differs between merged points in " << differing.count
+                  << (differing.count == 1 ? " group (its first point: " : " groups (their first points: ")
+                  << differing.ids() << "): each group gets the mean of its points (MergePoints).");
     }
   }
   else if (other->GetAbstractArray(name.c_str()))
@@ -367,7 +451,8 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       addArray(c ? c->GetOffsetsArray() : nullptr);
       addArray(c ? c->GetConnectivityArray() : nullptr);
     }
-    if (key != I.girthKey || I.girth.size() != n)
+    const double merge = this->MergePoints ? this->MergeTolerance : -1.0;
+    if (key != I.girthKey || merge != I.girthMerge || I.girth.size() != nv)
     {
       I.girthKey.clear();
       this->SetProgressShiftScale(0.05, 0.5);
@@ -393,11 +478,23 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
         return 0;
       }
       I.girthKey = key;
+      I.girthMerge = merge;
       ++this->GirthComputations;
     }
-    vtkNew<vtkDoubleArray> radius;
-    radius->SetArray(I.girth.data(), n, 1); // a view for Resample
-    girthOut = Resample(radius, vtkDataObject::FIELD_ASSOCIATION_POINTS, this->Association, mesh);
+    if (cells)
+    {
+      vtkNew<vtkDoubleArray> radius; // per point, for Resample
+      radius->SetNumberOfTuples(n);
+      for (vtkIdType p = 0; p < n; ++p)
+      {
+        radius->SetValue(p, I.girth[weld.vertexOfPoint[p]]);
+      }
+      girthOut = Resample(radius, vtkDataObject::FIELD_ASSOCIATION_POINTS, this->Association, mesh, weld);
+    }
+    else
+    {
+      girthOut = I.girth;
+    }
     const double range[2] = { girthOut.minCoeff(), girthOut.maxCoeff() };
     target = mdcore::remap(girthOut, range, this->StiffnessRange);
   }
@@ -440,9 +537,10 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
     if (texture->GetNumberOfTuples() != textureCount)
     {
-      vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
-                                     << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
-                                     << (association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? " points." : " cells."));
+      vtkErrorMacro(
+        "TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
+                         << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
+                         << (association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? " points." : " cells."));
       return 0;
     }
     for (vtkIdType i = 0; i < texture->GetNumberOfTuples(); ++i)
@@ -462,8 +560,8 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
                                         << "): it must be two different finite numbers.");
       return 0;
     }
-    target =
-      mdcore::remap(Resample(texture, association, this->Association, mesh), this->TextureRange, this->StiffnessRange);
+    target = mdcore::remap(
+      Resample(texture, association, this->Association, mesh, weld), this->TextureRange, this->StiffnessRange);
   }
   this->UpdateProgress(0.55);
 
@@ -496,11 +594,21 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
     }
     if (cells)
     {
-      distance = Eigen::VectorXd::Constant(numCells, std::numeric_limits<double>::infinity());
-      const Eigen::VectorXd faceD = mdcore::face_distance(tris.faces, D);
-      for (int f = 0; f < m; ++f)
+      // Every triangle of the input (also those whose corners merged) in vertex ids: a
+      // cell's distance is the least of its triangles' centroid distances.
+      mdcore::Faces corners(unwelded.faces.rows(), 3);
+      for (Eigen::Index f = 0; f < corners.rows(); ++f)
       {
-        double& d = distance[tris.cellOfTriangle[f]];
+        for (int c = 0; c < 3; ++c)
+        {
+          corners(f, c) = weld.vertexOfPoint[unwelded.faces(f, c)];
+        }
+      }
+      distance = Eigen::VectorXd::Constant(numCells, std::numeric_limits<double>::infinity());
+      const Eigen::VectorXd faceD = mdcore::face_distance(corners, D);
+      for (Eigen::Index f = 0; f < corners.rows(); ++f)
+      {
+        double& d = distance[unwelded.cellOfTriangle[f]];
         d = std::min(d, faceD[f]);
       }
     }
@@ -521,17 +629,25 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   const vtkIdType bad = FirstNonPositive(painted);
   if (bad >= 0)
   {
-    vtkErrorMacro("Painting '" << name << "' gives " << painted[bad] << " at " << where << " " << bad << " (old value "
-                               << old[bad] << ", target " << target[bad]
-                               << "): the result must be a finite number > 0.");
+    vtkErrorMacro("Painting '" << name << "' gives " << painted[bad] << " at " << where << " "
+                               << (cells ? bad : weld.firstPoint[bad]) << " (old value " << old[bad] << ", target "
+                               << target[bad] << "): the result must be a finite number > 0.");
     return 0;
   }
 
   output->ShallowCopy(input);
+  // Cells as painted; points: every point of a vertex gets the vertex's value.
+  const auto scatter = [&](vtkDoubleArray* a, const Eigen::VectorXd& values)
+  {
+    a->SetNumberOfTuples(kIn);
+    for (vtkIdType i = 0; i < kIn; ++i)
+    {
+      a->SetValue(i, values[cells ? i : weld.vertexOfPoint[i]]);
+    }
+  };
   vtkNew<vtkDoubleArray> array;
   array->SetName(name.c_str());
-  array->SetNumberOfTuples(k);
-  std::copy(painted.data(), painted.data() + k, array->GetPointer(0));
+  scatter(array, painted);
   vtkDataSetAttributes* outData = cells ? static_cast<vtkDataSetAttributes*>(output->GetCellData())
                                         : static_cast<vtkDataSetAttributes*>(output->GetPointData());
   outData->RemoveArray(name.c_str());
@@ -541,8 +657,7 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   {
     vtkNew<vtkDoubleArray> g;
     g->SetName("Girth");
-    g->SetNumberOfTuples(k);
-    std::copy(girthOut.data(), girthOut.data() + k, g->GetPointer(0));
+    scatter(g, girthOut);
     outData->AddArray(g);
   }
   this->UpdateProgress(1.0);
@@ -563,5 +678,7 @@ void vtkPaintStiffness::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TextureRange: " << this->TextureRange[0] << " " << this->TextureRange[1] << "\n";
   os << indent << "StiffnessRange: " << this->StiffnessRange[0] << " " << this->StiffnessRange[1] << "\n";
   os << indent << "OutputGirth: " << this->OutputGirth << "\n";
+  os << indent << "MergePoints: " << this->MergePoints << "\n";
+  os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
   os << indent << "GirthComputations: " << this->GirthComputations << "\n";
 }

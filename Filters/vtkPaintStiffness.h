@@ -27,6 +27,9 @@
  * the input's. A cell's distance is the one of its centroid. Cells that are vertices or lines
  * are painted only without a selection.
  *
+ * Coincident points (MergePoints, MergeTolerance) are one vertex (welded with
+ * vtkStaticPointLocator): the falloff crosses the seams of textured meshes.
+ *
  * The existing array (if any) must have 1 component with values finite and > 0; if it is
  * missing, the stroke paints over DefaultValue. The output array is double, and is made the
  * active scalars. With OutputGirth on (Source = Girth), also the array "Girth" (local radius).
@@ -41,10 +44,11 @@
  * Parallel (pvbatch/pvserver under MPI): every rank requests the whole input and rank 0 paints
  * and holds the output (surface distances need the whole mesh); the others are empty.
  *
- * @warning The girth is cached: it is recomputed only when the points or cells change. Its
- * shrinking-ball search is O(#V log #V) on elongated shapes; each nearest-point query visits
- * at most 4096 tree nodes, so a near-sphere (every point about equally far from the centre,
- * where an exact query visits the whole tree) stays linear too: 1.2 s at 20k points.
+ * @warning The girth is cached: it is recomputed only when the points, the cells, MergePoints
+ * or MergeTolerance change. Its shrinking-ball search is O(#V log #V) on elongated shapes;
+ * each nearest-point query visits at most 4096 tree nodes, so a near-sphere (every point about
+ * equally far from the centre, where an exact query visits the whole tree) stays linear too
+ * (the README gives timings).
  *
  * @sa vtkMaterialDeform vtkAnisotropicDeform vtkLearnStiffness
  */
@@ -183,6 +187,32 @@ public:
   vtkBooleanMacro(OutputGirth, bool);
   ///@}
 
+  ///@{
+  /**
+   * Treat input points closer than MergeTolerance as one vertex (default on), so the seams of
+   * textured OBJ files (one point per vertex and texture coordinate), triangle soups and
+   * meshes split into patches paint as one surface: the distances, the falloff and the girth
+   * cross the seams. With Association = points every point of a group gets the same value
+   * (the existing array's values of a group are averaged, a warning names the groups where
+   * they differed; a point selection selects a group if it selects any of its points).
+   * Triangles whose corners merge are left out of the distances (a warning names them): their
+   * cells take the distance of their corners. The output keeps the input's points and cells.
+   * Off: every point is its own vertex.
+   */
+  vtkSetMacro(MergePoints, bool);
+  vtkGetMacro(MergePoints, bool);
+  vtkBooleanMacro(MergePoints, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The merge distance of MergePoints as a fraction of the input's bounding-box diagonal, like
+   * vtkCleanPolyData's Tolerance (default 1e-6; 0 merges exactly coincident points only).
+   */
+  vtkSetClampMacro(MergeTolerance, double, 0.0, 1.0);
+  vtkGetMacro(MergeTolerance, double);
+  ///@}
+
   /**
    * How many times the girth was computed (cache misses), for tests.
    */
@@ -207,6 +237,8 @@ protected:
   double TextureRange[2] = { 0.0, 1.0 };
   double StiffnessRange[2] = { 0.1, 1.0 };
   bool OutputGirth = false;
+  bool MergePoints = true;
+  double MergeTolerance = 1e-6;
   int GirthComputations = 0;
 
   struct Internals;

@@ -67,6 +67,28 @@
           components), each scaled by the isotropic rule applied to that axis alone (its own clamp and max).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Treat reference points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one
+          point per vertex and texture coordinate), triangle soups and meshes split into patches learn as one
+          surface (bending is learned across the seams). The groups are found on the reference and applied to
+          every pose, which must still have the reference's points and triangles. The outputs keep the
+          reference's points and cells; every point of a group gets the same point value. Triangles whose corners
+          merge are left out (stiffness 1, with a warning).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MergeTolerance" command="SetMergeTolerance" number_of_elements="1"
+          default_values="1e-6" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>
+          The merge distance of MergePoints as a fraction of the reference's bounding-box diagonal (like Clean's
+          Tolerance); 0 merges exactly coincident points only.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MergePoints" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfPosesLearned" command="GetNumberOfPosesLearned" information_only="1"
           number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper/>
@@ -80,6 +102,10 @@
         <Property name="Percentile"/>
         <Property name="Epsilon"/>
         <Property name="Anisotropic"/>
+      </PropertyGroup>
+      <PropertyGroup label="Real meshes">
+        <Property name="MergePoints"/>
+        <Property name="MergeTolerance"/>
       </PropertyGroup>
       <OutputPort name="Stiffness" index="0"/>
       <OutputPort name="Edges" index="1"/>

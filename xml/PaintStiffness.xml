@@ -58,8 +58,8 @@
           <Entry value="1" text="Cells"/>
         </EnumerationDomain>
         <Documentation>
-          Paint point data or cell data (DESIGN.md rule 2 or 3: a point field gives each dual edge the mean of
-          its two points, a cell field the mean of its two faces).
+          Paint point data or cell data (a point field gives each dual edge the mean of its two points, a cell
+          field the mean of its two faces).
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Source" command="SetSource" number_of_elements="1" default_values="0">
@@ -163,6 +163,27 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Source" value="1"/>
         </Hints>
       </IntVectorProperty>
+      <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Treat points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one point per
+          vertex and texture coordinate), triangle soups and meshes split into patches paint as one surface: the
+          falloff distance and the girth cross the seams. The output keeps the input's points and cells; with
+          Association Points every point of a group gets the same value (an existing array's differing values
+          in a group are averaged, with a warning). Turn off to let a cut stop the falloff.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MergeTolerance" command="SetMergeTolerance" number_of_elements="1"
+          default_values="1e-6" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>
+          The merge distance of MergePoints as a fraction of the input's bounding-box diagonal (like Clean's
+          Tolerance); 0 merges exactly coincident points only.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MergePoints" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
       <IntVectorProperty name="GirthComputations" command="GetGirthComputations" information_only="1"
           number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper/>
@@ -186,6 +207,10 @@
         <Property name="TextureRange"/>
         <Property name="StiffnessRange"/>
         <Property name="OutputGirth"/>
+      </PropertyGroup>
+      <PropertyGroup label="Real meshes">
+        <Property name="MergePoints"/>
+        <Property name="MergeTolerance"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Material Deformation"/>

@@ -123,7 +123,7 @@ CASES = [
     ("md_tiny_1e-200", MD, "tiny_1e-200.vtp", {"sel": sel(ENDS), "props": BEND},
      ("error", ["bounding-box diagonal 8.48", "e-200) is outside 1e-50 to 1e50"])),
     ("md_point_id_beyond_points", MD, "bad_connectivity.vtk", {"sel": sel(ENDS)},
-     ("error", ["cell 192", "point 113", "108 points"])),
+     ("error", ["Cell 192 uses point 113 beyond the 108 points"])),
 
     # ---- MaterialDeform: stiffness arrays
     ("md_shear_short_array", MD, {"gen": "short_arrays"}, {"sel": sel(ENDS), "props": {"ShearStiffness": ["CELLS", "Short"]}},

@@ -14,7 +14,9 @@ set(python_tests
   TestLearnStiffnessErrors
   TestLearnStiffnessProgress
   TestLearnStiffnessCat
-  TestPaintStiffness)
+  TestPaintStiffness
+  TestRealMeshes
+  TestRealMeshesLearnPaint)
 foreach (name IN LISTS python_tests)
   add_test(NAME MaterialDeform.Python.${name}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
@@ -25,11 +27,13 @@ endforeach ()
 # LearnStiffness tests write their scratch meshes under the build tree; the cat test exits with
 # 125 (ctest: skipped) when ../shared/data/sumner/cat-poses is absent.
 file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary")
-foreach (name IN ITEMS TestLearnStiffnessPython TestLearnStiffnessErrors TestLearnStiffnessProgress TestLearnStiffnessCat)
+foreach (name IN ITEMS TestLearnStiffnessPython TestLearnStiffnessErrors TestLearnStiffnessProgress TestLearnStiffnessCat
+                       TestRealMeshesLearnPaint)
   set_property(TEST MaterialDeform.Python.${name} APPEND PROPERTY
     ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary")
 endforeach ()
-set_tests_properties(MaterialDeform.Python.TestLearnStiffnessCat PROPERTIES SKIP_RETURN_CODE 125)
+set_tests_properties(MaterialDeform.Python.TestLearnStiffnessCat MaterialDeform.Python.TestRealMeshes
+  PROPERTIES SKIP_RETURN_CODE 125)
 
 # The same pvpython test with the plugin found through PV_PLUGIN_PATH (no explicit LoadPlugin).
 add_test(NAME MaterialDeform.Python.PluginPath

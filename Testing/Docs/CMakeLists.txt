@@ -1,0 +1,13 @@
+# The README's (and docs/'s) code blocks, run as written (TestReadmeExamples.py says how).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+add_test(NAME MaterialDeform.Docs.ReadmeExamples
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReadmeExamples.py"
+          --source-dir "${PROJECT_SOURCE_DIR}" --plugin "$<TARGET_FILE:MaterialDeformation>"
+          --pvpython "${PVPYTHON_EXECUTABLE}")
+# Open MPI refuses root and more ranks than cores unless told (the README's mpiexec block).
+set_tests_properties(MaterialDeform.Docs.ReadmeExamples PROPERTIES TIMEOUT 900
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# Sanitized build: pvpython (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
+materialdeform_sanitize_tests(HOST)
