@@ -127,7 +127,13 @@ def tip_turn(proxy):
     return np.degrees(ang[60] - ang[0]), np.degrees(ang[-1] - ang[60])
 
 
+tip_share = {}
 for name, proxy in (("uniform", uniform), ("material", material)):
     first, second = tip_turn(proxy)
+    tip_share[name] = second / (first + second)
     print(f"{name:9s}: centerline turns {first:6.1f} deg in the base half, {second:6.1f} deg in the tip half")
 print("wrote", os.path.join(outdir, 'demo.png'), "and the .vtp files in", outdir)
+# The point of the picture: stiffness that follows the girth moves the curl toward the thin tip.
+if not tip_share["material"] > tip_share["uniform"] + 0.1:
+    sys.exit(f"FAIL: the tip half's share of the curl is {tip_share['material']:.2f} with the material, "
+             f"{tip_share['uniform']:.2f} uniform; expected the material's to be larger by 0.1")

@@ -9,5 +9,12 @@ add_test(NAME MaterialDeform.Docs.ReadmeExamples
 set_tests_properties(MaterialDeform.Docs.ReadmeExamples PROPERTIES TIMEOUT 900
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The quick start's demo, which writes the README's first picture (Data/Images/tentacle_demo.png
+# is a copy of its demo.png) and checks that the material moves the curl toward the tip.
+add_test(NAME MaterialDeform.Docs.Demo
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering "${PROJECT_SOURCE_DIR}/Data/demo.py"
+          "$<TARGET_FILE:MaterialDeformation>" "${CMAKE_BINARY_DIR}/Testing/Temporary/demo")
+set_tests_properties(MaterialDeform.Docs.Demo PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "Traceback")
+
 # Sanitized build: pvpython (and mpiexec) load the instrumented plugin (ASan runtime preloaded).
 materialdeform_sanitize_tests(HOST)
