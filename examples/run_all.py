@@ -1,6 +1,6 @@
 """Runs every figure example and reports which passed. Usage (python3 or pvpython):
 
-    xvfb-run -a -s "-noreset" python3 examples/run_all.py \
+    python3 examples/run_all.py \
         --plugin build/lib/paraview-5.11/plugins/MaterialDeformation/MaterialDeformation.so
 
 Prints each example's measured numbers; exits non-zero if any example fails.

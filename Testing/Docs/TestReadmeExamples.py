@@ -1,12 +1,12 @@
-"""Runs the code blocks of README.md and docs/*.md as written, so text and test cannot drift.
+"""Runs the code blocks of README.md, examples/README.md and docs/*.md as written, so text and
+test cannot drift.
 
     python3 TestReadmeExamples.py --source-dir DIR --plugin MaterialDeformation.so --pvpython PVPYTHON
 
 Python blocks run in pvpython, each in a new empty directory, with only the plugin path
 substituted (the README's build-tree path, or /path/to/MaterialDeformation.so). Shell blocks
-run line by line with bash in the source directory, with the same substitution; a block whose
-first line is a comment naming it as installing or building (or that runs .ci/) is listed and
-skipped. A block fails on a non-zero exit, a Python traceback or a VTK error line; every block
+run with bash in the source directory (their paths are relative to the clone's root), with the
+same substitution; a block that installs or builds (apt, cmake, .ci/) is listed and skipped. A block fails on a non-zero exit, a Python traceback or a VTK error line; every block
 ends by checking a visible property of its result (an assert or an exit code).
 """
 import argparse
@@ -66,8 +66,8 @@ def main():
     parser.add_argument("--timeout", type=float, default=600)
     args = parser.parse_args()
     plugin = os.path.abspath(args.plugin)
-    documents = [os.path.join(args.source_dir, "README.md")] + sorted(
-        glob.glob(os.path.join(args.source_dir, "docs", "*.md")))
+    documents = [os.path.join(args.source_dir, "README.md"), os.path.join(args.source_dir, "examples", "README.md")] + \
+        sorted(glob.glob(os.path.join(args.source_dir, "docs", "*.md")))
     failures, ran = [], 0
     for document in documents:
         for language, line, text in blocks(document):
