@@ -334,6 +334,8 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
   if (selection)
   {
     std::vector<char> flags;
+    mdcore::IdSample beyondNodes;
+    std::string firstBeyond;
     for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
     {
       std::string error;
@@ -344,12 +346,18 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       }
       if (const std::string beyond = IdsBeyondInput(input, selection->GetNode(node)); !beyond.empty())
       {
-        vtkWarningMacro("Selection node " << node << ": " << beyond << ".");
+        beyondNodes.add(node); // one summary line, not one per node
+        firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
       }
       for (int f = 0; f < m; ++f)
       {
         selectedTriangles[f] = selectedTriangles[f] || flags[f];
       }
+    }
+    if (!beyondNodes.empty())
+    {
+      vtkWarningMacro(<< (beyondNodes.count == 1 ? "Selection node " : "Selection nodes ") << beyondNodes.ids() << ": "
+                      << firstBeyond << (beyondNodes.count == 1 ? "." : " (in the first of them)."));
     }
     if (std::find(selectedTriangles.begin(), selectedTriangles.end(), 1) == selectedTriangles.end())
     {
