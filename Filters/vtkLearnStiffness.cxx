@@ -168,27 +168,6 @@ vtkSmartPointer<vtkDoubleArray> CellArray(const char* name,
   return a;
 }
 
-/// Whether the welding can run on the reference: every point finite and every triangle
-/// naming existing points (otherwise the learner reports the first culprit, unwelded).
-bool Weldable(vtkPolyData* mesh, const mdcore::Faces& faces)
-{
-  const vtkIdType n = mesh->GetNumberOfPoints();
-  if (faces.size() > 0 && (faces.minCoeff() < 0 || faces.maxCoeff() >= n))
-  {
-    return false;
-  }
-  vtkDataArray* data = mesh->GetPoints()->GetData();
-  double x[3];
-  for (vtkIdType p = 0; p < n; ++p)
-  {
-    data->GetTuple(p, x);
-    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
-    {
-      return false;
-    }
-  }
-  return true;
-}
 } // namespace
 
 struct vtkLearnStiffness::Internals
@@ -455,8 +434,8 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
       return fail("No poses: connect at least one pose to the Poses input (several connections, or one source with "
                   "time steps).");
     }
-    // Weld coincident points (the groups then hold for every pose). A non-finite point or a
-    // triangle naming a missing point: no welding, the learner names the culprit below.
+    // Weld coincident points (the groups then hold for every pose). WeldPoints leaves a
+    // non-finite point or a triangle naming a missing point unwelded: the learner names it.
     vtkMaterialDeformDetail::Triangulation& T = I.tris;
     T = vtkMaterialDeformDetail::Triangulation();
     T.faces = I.faces;
@@ -465,8 +444,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     {
       T.cellOfTriangle[f] = I.cellOffset + static_cast<vtkIdType>(f);
     }
-    vtkMaterialDeformDetail::WeldPoints(
-      reference, this->MergePoints && Weldable(reference, I.faces), this->MergeTolerance, T);
+    vtkMaterialDeformDetail::WeldPoints(reference, this->MergePoints, this->MergeTolerance, T);
     if (T.faces.rows() == 0)
     {
       return fail(Cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
