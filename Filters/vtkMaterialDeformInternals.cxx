@@ -644,25 +644,48 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   }
   return true;
 }
-Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component)
+Eigen::VectorXd GroupValues(const Eigen::VectorXd& perPoint, const Welding& weld, mdcore::IdSample* differing)
 {
-  const Welding& weld = tris.weld;
-  Eigen::VectorXd values = Eigen::VectorXd::Zero(weld.NumberOfVertices());
   if (weld.identity)
   {
-    for (Eigen::Index p = 0; p < values.size(); ++p)
-    {
-      values[p] = array->GetComponent(p, component);
-    }
-    return values;
+    return perPoint;
   }
-  Eigen::VectorXd count = Eigen::VectorXd::Zero(values.size());
-  for (size_t p = 0; p < weld.vertexOfPoint.size(); ++p)
+  const Eigen::Index nv = weld.NumberOfVertices();
+  Eigen::VectorXd value(nv), sum = Eigen::VectorXd::Zero(nv), count = Eigen::VectorXd::Zero(nv);
+  std::vector<char> differs(static_cast<size_t>(nv), 0);
+  for (Eigen::Index v = 0; v < nv; ++v)
   {
-    values[weld.vertexOfPoint[p]] += array->GetComponent(static_cast<vtkIdType>(p), component);
-    count[weld.vertexOfPoint[p]] += 1.0;
+    value[v] = perPoint[weld.firstPoint[v]];
   }
-  return values.cwiseQuotient(count);
+  for (Eigen::Index p = 0; p < perPoint.size(); ++p)
+  {
+    const int v = weld.vertexOfPoint[p];
+    sum[v] += perPoint[p];
+    count[v] += 1.0;
+    differs[v] |= perPoint[p] != value[v] ? 1 : 0;
+  }
+  for (Eigen::Index v = 0; v < nv; ++v)
+  {
+    if (differs[v])
+    {
+      value[v] = sum[v] / count[v];
+      if (differing)
+      {
+        differing->add(weld.firstPoint[v]);
+      }
+    }
+  }
+  return value;
+}
+
+Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component)
+{
+  Eigen::VectorXd values(static_cast<Eigen::Index>(tris.weld.vertexOfPoint.size()));
+  for (Eigen::Index p = 0; p < values.size(); ++p)
+  {
+    values[p] = array->GetComponent(p, component);
+  }
+  return GroupValues(values, tris.weld, nullptr);
 }
 
 Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component)

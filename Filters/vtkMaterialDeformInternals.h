@@ -125,8 +125,13 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   int& association,
   std::string& error);
 
-/// Component `component` of a point array per vertex (the mean over the vertex's points), or
-/// of a cell array per triangle (through the triangle's input cell).
+/// Per vertex (group of welded points) from one value per input point: the points' value if
+/// they all agree (bit for bit), else their mean; `differing` (if given) gets the first point
+/// of each group that disagreed.
+Eigen::VectorXd GroupValues(const Eigen::VectorXd& perPoint, const Welding& weld, mdcore::IdSample* differing);
+
+/// Component `component` of a point array per vertex (GroupValues), or of a cell array per
+/// triangle (through the triangle's input cell).
 Eigen::VectorXd PointValues(vtkDataArray* array, const Triangulation& tris, int component);
 Eigen::VectorXd FaceValues(vtkDataArray* array, const Triangulation& tris, int component);
 

@@ -90,42 +90,6 @@ int vtkPaintStiffness::RequestUpdateExtent(vtkInformation*, vtkInformationVector
 
 namespace
 {
-/// Per vertex (group of welded points): the value of its points if they all agree (bit for
-/// bit), else their mean; `differing` gets the first point of each group that disagreed.
-Eigen::VectorXd GroupValues(const Eigen::VectorXd& perPoint, const Welding& weld, mdcore::IdSample* differing)
-{
-  if (weld.identity)
-  {
-    return perPoint;
-  }
-  const Eigen::Index nv = weld.NumberOfVertices();
-  Eigen::VectorXd value(nv), sum = Eigen::VectorXd::Zero(nv), count = Eigen::VectorXd::Zero(nv);
-  std::vector<char> differs(static_cast<size_t>(nv), 0);
-  for (Eigen::Index v = 0; v < nv; ++v)
-  {
-    value[v] = perPoint[weld.firstPoint[v]];
-  }
-  for (Eigen::Index p = 0; p < perPoint.size(); ++p)
-  {
-    const int v = weld.vertexOfPoint[p];
-    sum[v] += perPoint[p];
-    count[v] += 1.0;
-    differs[v] |= perPoint[p] != value[v] ? 1 : 0;
-  }
-  for (Eigen::Index v = 0; v < nv; ++v)
-  {
-    if (differs[v])
-    {
-      value[v] = sum[v] / count[v];
-      if (differing)
-      {
-        differing->add(weld.firstPoint[v]);
-      }
-    }
-  }
-  return value;
-}
-
 /// The value of `array` (point values: one per input point) for every element of the
 /// association `to` (cells, or vertices of the welding), from its own association `from`: as
 /// is (points to vertices: GroupValues), the mean of a cell's points, or the mean of the cells
