@@ -4,7 +4,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 
 #include "PrincipalAxes.h"
 
@@ -44,10 +44,8 @@ void vtkAnisotropicDeform::SetAxesFrame(double a1x,
   this->SetAxesFrame(frame);
 }
 
-bool vtkAnisotropicDeform::CompleteProblem(vtkPolyData* input, void* problemPointer)
+bool vtkAnisotropicDeform::CompleteProblem(vtkPolyData* input, const Triangulation& T, mdcore::DeformProblem& problem)
 {
-  auto& problem = *static_cast<mdcore::DeformProblem*>(problemPointer);
-  const Triangulation& T = this->Internal->tris;
   std::string error;
   vtkDataArray* xyz = nullptr;
   int xyzAssociation = 0;
@@ -94,12 +92,11 @@ bool vtkAnisotropicDeform::CompleteProblem(vtkPolyData* input, void* problemPoin
   return true;
 }
 
-bool vtkAnisotropicDeform::ComputeAxes(vtkPolyData*, double axes[9])
+bool vtkAnisotropicDeform::ComputeAxes(const mdcore::DeformProblem& problem, double axes[9])
 {
   Eigen::Matrix3d frame;
   if (this->AxesFromPrincipalAxes)
   {
-    const mdcore::DeformProblem& problem = this->Internal->deformer.problem();
     std::string warning;
     frame = mdcore::principal_axes(problem.rest, problem.faces, &warning);
     if (!warning.empty())

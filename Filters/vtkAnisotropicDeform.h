@@ -73,8 +73,10 @@ protected:
   ~vtkAnisotropicDeform() override = default;
 
   int GetNumberOfStiffnessArrays() const override { return 6; }
-  bool CompleteProblem(vtkPolyData* input, void* problem) override;
-  bool ComputeAxes(vtkPolyData* input, double axes[9]) override;
+  bool CompleteProblem(vtkPolyData* input,
+    const vtkMaterialDeformDetail::Triangulation& triangles,
+    mdcore::DeformProblem& problem) override;
+  bool ComputeAxes(const mdcore::DeformProblem& problem, double axes[9]) override;
 
   double AxesFrame[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   bool AxesFromPrincipalAxes = false;

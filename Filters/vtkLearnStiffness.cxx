@@ -1,6 +1,6 @@
 #include "vtkLearnStiffness.h"
 
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -39,14 +39,6 @@ using SDDP = vtkStreamingDemandDrivenPipeline;
 
 namespace
 {
-template<typename... Parts>
-std::string Cat(const Parts&... parts)
-{
-  std::ostringstream s;
-  (s << ... << parts);
-  return s.str();
-}
-
 /// A core message as a sentence: capital first letter, final period.
 std::string Sentence(std::string text)
 {
@@ -72,7 +64,7 @@ bool Triangles(vtkPolyData* mesh,
   cellOffset = mesh->GetNumberOfVerts() + mesh->GetNumberOfLines();
   if (mesh->GetNumberOfStrips() > 0)
   {
-    error = Cat(what,
+    error = mdcore::cat(what,
       ": cell ",
       cellOffset + mesh->GetNumberOfPolys(),
       " is a triangle strip; LearnStiffness needs triangles (apply Triangulate first).");
@@ -91,8 +83,8 @@ bool Triangles(vtkPolyData* mesh,
       it->GetCurrentCell(npts, pts);
       if (npts != 3)
       {
-        error =
-          Cat(what, ": cell ", id, " has ", npts, " points; LearnStiffness needs triangles (apply Triangulate first).");
+        error = mdcore::cat(
+          what, ": cell ", id, " has ", npts, " points; LearnStiffness needs triangles (apply Triangulate first).");
         return false;
       }
     }
@@ -212,20 +204,6 @@ int vtkLearnStiffness::FillInputPortInformation(int port, vtkInformation* info)
 
 namespace
 {
-/// Temporal mode: exactly one pose connection, and its source has time steps.
-int NumberOfTimeSteps(vtkInformationVector* poses)
-{
-  if (poses->GetNumberOfInformationObjects() != 1)
-  {
-    return 0;
-  }
-  vtkInformation* info = poses->GetInformationObject(0);
-  return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
-}
-} // namespace
-
-namespace
-{
 /// Clears the protected flag that keeps vtkStreamingDemandDrivenPipeline::Update looping
 /// (a pointer to member formed through a derived class is the legal way to reach it).
 struct ContinuationAccess : vtkStreamingDemandDrivenPipeline
@@ -248,7 +226,7 @@ vtkTypeBool vtkLearnStiffness::ProcessRequest(vtkInformation* request,
   // with the previous round's request unanswered means the pose source failed for that step.
   if (this->InSequence && this->PassRequested && request->Has(SDDP::REQUEST_UPDATE_TIME()))
   {
-    const int steps = NumberOfTimeSteps(inputVector[1]);
+    const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
     vtkErrorMacro("Pose at time " << this->RequestedTime << " (step " << this->CurrentTimeIndex + 1 << " of " << steps
                                   << ") failed to load (its source reported an error): no output.");
     this->InSequence = false;
@@ -301,17 +279,11 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
   // The learned fields are global (percentile, max). With a parallel controller every rank keeps
   // its own piece and rank 0 learns on the gathered mesh (RequestData). Without one, a request
   // for a piece still gets the whole input (rank 0 of a piece request learns).
-  for (int port = 0; port < 2 && !vtkMaterialDeformParallel::IsParallel(this->Controller); ++port)
+  if (!vtkMaterialDeformParallel::IsParallel(this->Controller))
   {
-    for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
-    {
-      vtkInformation* info = inputVector[port]->GetInformationObject(c);
-      info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
-      info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
-      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
-    }
+    vtkMaterialDeformDetail::RequestWholeInput(inputVector, 2);
   }
-  const int steps = NumberOfTimeSteps(inputVector[1]);
+  const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
   if (steps > 0)
   {
     vtkInformation* info = inputVector[1]->GetInformationObject(0);
@@ -353,7 +325,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* edges = vtkPolyData::GetData(outputVector, 1);
-  const int steps = NumberOfTimeSteps(inputVector[1]);
+  const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
   const int connections = inputVector[1]->GetNumberOfInformationObjects();
   const bool firstPass = steps == 0 || this->CurrentTimeIndex == 0;
   // Ends a temporal sequence (or a plain execution): no output unless `ok`.
@@ -406,7 +378,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     this->UpdateProgress(0.0);
     if (!reference || reference->GetNumberOfPoints() == 0 || reference->GetNumberOfCells() == 0)
     {
-      return fail(Cat("The reference mesh (Input) is empty (",
+      return fail(mdcore::cat("The reference mesh (Input) is empty (",
         reference ? reference->GetNumberOfPoints() : 0,
         " points, ",
         reference ? reference->GetNumberOfCells() : 0,
@@ -419,7 +391,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     }
     if (I.faces.rows() == 0)
     {
-      return fail(Cat("The reference mesh has no triangles (",
+      return fail(mdcore::cat("The reference mesh has no triangles (",
         reference->GetNumberOfVerts(),
         " vertices, ",
         reference->GetNumberOfLines(),
@@ -427,7 +399,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     }
     if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
     {
-      return fail(Cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
+      return fail(mdcore::cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
     }
     if (connections == 0)
     {
@@ -447,7 +419,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     vtkMaterialDeformDetail::WeldPoints(reference, this->MergePoints, this->MergeTolerance, T);
     if (T.faces.rows() == 0)
     {
-      return fail(Cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
+      return fail(mdcore::cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
         T.numCollapsed,
         " triangles): nothing to learn; lower MergeTolerance or turn MergePoints off."));
     }
@@ -507,23 +479,23 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   for (int index : passPoses)
   {
     vtkPolyData* pose = vtkPolyData::GetData(inputVector[1], steps > 0 ? 0 : index);
-    std::string name = Cat("Pose ", index);
+    std::string name = mdcore::cat("Pose ", index);
     if (steps > 0)
     {
       vtkInformation* info = inputVector[1]->GetInformationObject(0);
       const double t = info->Get(SDDP::TIME_STEPS())[index];
-      name = Cat("Pose at time ", t, " (step ", index + 1, " of ", steps, ")");
+      name = mdcore::cat("Pose at time ", t, " (step ", index + 1, " of ", steps, ")");
     }
     if (!pose || pose->GetNumberOfPoints() == 0)
     {
-      return fail(
-        Cat(name, " did not load (", pose ? "no points" : "no poly data", "): check the file or source of that pose."));
+      return fail(mdcore::cat(
+        name, " did not load (", pose ? "no points" : "no poly data", "): check the file or source of that pose."));
     }
     const vtkIdType numPoints = reference->GetNumberOfPoints();
     if (pose->GetNumberOfPoints() != numPoints)
     {
       const vtkIdType first = std::min(pose->GetNumberOfPoints(), numPoints);
-      return fail(Cat(name,
+      return fail(mdcore::cat(name,
         " has ",
         pose->GetNumberOfPoints(),
         " points; the reference has ",
@@ -542,7 +514,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     }
     if (faces.rows() != I.faces.rows())
     {
-      return fail(Cat(name,
+      return fail(mdcore::cat(name,
         " has ",
         faces.rows(),
         " triangles; the reference has ",
@@ -553,7 +525,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
     {
       if (faces.row(f) != I.faces.row(f))
       {
-        return fail(Cat(name,
+        return fail(mdcore::cat(name,
           ": cell ",
           offset + f,
           " is the triangle (",

@@ -19,12 +19,14 @@
 #include "vtkSelection.h"
 #include "vtkSelectionNode.h"
 
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 #include "vtkMaterialDeformParallel.h"
 
+#include "DragSolver.h"
 #include "MaterialDeformer.h"
 #include "Stiffness.h"
 #include "Transforms.h"
+#include "UnionFind.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +34,41 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+
+struct vtkMaterialDeform::Internals
+{
+  struct Key
+  {
+    // The arrays the factorizations read, by (object, MTime). ParaView shallow-copies the
+    // input on every execution (its own MTime changes), but the arrays stay the same objects
+    // until upstream really changes; MTimes are global and monotonic, so no reuse aliasing.
+    std::vector<std::pair<const void*, vtkMTimeType>> arrays;
+    vtkSelection* selection = nullptr;
+    vtkMTimeType selectionTime = 0;
+    vtkSelection* region = nullptr;
+    vtkMTimeType regionTime = 0;
+    std::string anchorArray;
+    std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
+    std::vector<int> pinned;
+    double merge = -1.0; // MergeTolerance, or -1 with MergePoints off
+    int freeComponents = 0;
+
+    auto tie() const
+    {
+      return std::tie(
+        arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned, merge, freeComponents);
+    }
+    bool operator==(const Key& o) const { return this->tie() == o.tie(); }
+  };
+  Key key;
+  bool valid = false;
+  mdcore::MaterialDeformer deformer;
+  mdcore::DragSolver drag; ///< caches the functionals' rest data per preparation
+  vtkMaterialDeformDetail::Triangulation tris;
+  std::vector<mdcore::Attachment> follow; ///< FreeComponents = Follow: the components carried
+  int numAnchors = 0;
+  std::vector<std::string> prepareWarnings;
+};
 
 vtkStandardNewMacro(vtkMaterialDeform);
 vtkCxxSetObjectMacro(vtkMaterialDeform, Controller, vtkMultiProcessController);
@@ -320,14 +357,14 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   }
   if (T.numTriangulated > 0)
   {
-    this->Warn(Cat(T.numTriangulated,
+    this->Warn(mdcore::cat(T.numTriangulated,
       " non-triangle cells (the first is cell ",
       T.firstTriangulated,
       ") were triangulated for the solve; the output keeps the input's cells."));
   }
   if (T.numCollapsed > 0)
   {
-    this->Warn(Cat(T.numCollapsed,
+    this->Warn(mdcore::cat(T.numCollapsed,
       " triangles have two corners merged by MergePoints (the first in cell ",
       T.firstCollapsedCell,
       "): they are left out of the solve and their points move with the vertices they merged into."));
@@ -419,14 +456,15 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
       {
         if (overlapNodes.empty())
         {
-          firstOverlapText = Cat(overlaps, " triangles (the first in cell ", T.cellOfTriangle[firstOverlap], ")");
+          firstOverlapText =
+            mdcore::cat(overlaps, " triangles (the first in cell ", T.cellOfTriangle[firstOverlap], ")");
         }
         overlapNodes.add(node);
       }
     }
     if (!beyondNodes.empty())
     {
-      this->Warn(Cat(beyondNodes.count == 1 ? "Selection node " : "Selection nodes ",
+      this->Warn(mdcore::cat(beyondNodes.count == 1 ? "Selection node " : "Selection nodes ",
         beyondNodes.ids(),
         ": ",
         firstBeyond,
@@ -435,7 +473,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     if (!overlapNodes.empty())
     {
       const bool one = overlapNodes.count == 1;
-      this->Warn(Cat(one ? "Selection node " : "Selection nodes ",
+      this->Warn(mdcore::cat(one ? "Selection node " : "Selection nodes ",
         overlapNodes.ids(),
         one ? " overlaps an earlier node in " : " overlap earlier nodes, the first of them in ",
         firstOverlapText,
@@ -527,7 +565,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     if (!followed.empty())
     {
       const bool one = followed.count == 1;
-      this->Warn(Cat(followed.count,
+      this->Warn(mdcore::cat(followed.count,
         one ? " connected component" : " connected components",
         " without an anchor (the first cell of each: ",
         followed.ids(),
@@ -536,7 +574,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     }
     if (!stranded.empty())
     {
-      this->Warn(Cat(stranded.count,
+      this->Warn(mdcore::cat(stranded.count,
         " connected components without an anchor (the first cell of each: ",
         stranded.ids(),
         ") keep their rest positions: no anchored face has a positive area to follow."));
@@ -607,7 +645,7 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     vtkErrorMacro(<< error);
     return false;
   }
-  if (!this->CompleteProblem(input, &problem))
+  if (!this->CompleteProblem(input, T, problem))
   {
     return false;
   }
@@ -653,7 +691,7 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   if (this->GetNumberOfAnchorRotations() > k || this->GetNumberOfAnchorScales() > k ||
       this->GetNumberOfAnchorTranslations() > k)
   {
-    this->Warn(Cat("More transforms than anchors (",
+    this->Warn(mdcore::cat("More transforms than anchors (",
       this->GetNumberOfAnchorRotations(),
       " rotations, ",
       this->GetNumberOfAnchorScales(),
@@ -717,7 +755,7 @@ bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
   }
   mdcore::Points deformed;
   double axes[9];
-  if (!this->ComputeAxes(input, axes))
+  if (!this->ComputeAxes(this->Internal->deformer.problem(), axes))
   {
     return false;
   }
@@ -886,12 +924,12 @@ void vtkMaterialDeform::Warn(const std::string& text)
   ++this->WarningsThisExecution;
 }
 
-bool vtkMaterialDeform::CompleteProblem(vtkPolyData*, void*)
+bool vtkMaterialDeform::CompleteProblem(vtkPolyData*, const Triangulation&, mdcore::DeformProblem&)
 {
   return true;
 }
 
-bool vtkMaterialDeform::ComputeAxes(vtkPolyData*, double axes[9])
+bool vtkMaterialDeform::ComputeAxes(const mdcore::DeformProblem&, double axes[9])
 {
   std::fill(axes, axes + 9, 0.0);
   axes[0] = axes[4] = axes[8] = 1.0;

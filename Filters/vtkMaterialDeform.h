@@ -57,6 +57,14 @@ namespace vtkMaterialDeformParallel
 {
 class DeformState;
 }
+namespace mdcore
+{
+struct DeformProblem;
+}
+namespace vtkMaterialDeformDetail
+{
+struct Triangulation;
+}
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
@@ -333,11 +341,13 @@ protected:
 
   /**
    * Hook for subclasses, called by Prepare once anchors, shear and bending are read and
-   * before the systems are factored: add fields to the mdcore::DeformProblem that
-   * `problem` points to (opaque here to keep Eigen out of the public header).
-   * Returns false after a vtkErrorMacro.
+   * before the systems are factored: add fields to `problem` (the core's problem, built
+   * from `triangles`, the input's triangulation and welding). Returns false after a
+   * vtkErrorMacro.
    */
-  virtual bool CompleteProblem(vtkPolyData* input, void* problem);
+  virtual bool CompleteProblem(vtkPolyData* input,
+    const vtkMaterialDeformDetail::Triangulation& triangles,
+    mdcore::DeformProblem& problem);
 
   /**
    * How many input arrays (SetInputArrayToProcess indices 0..n-1) the factorizations read:
@@ -349,7 +359,7 @@ protected:
    * The frame (rows = axes) rotations are decomposed in for anisotropic bending; identity
    * here. Returns false after a vtkErrorMacro.
    */
-  virtual bool ComputeAxes(vtkPolyData* input, double axes[9]);
+  virtual bool ComputeAxes(const mdcore::DeformProblem& problem, double axes[9]);
 
   /**
    * Cache hit or miss: blend the anchors' transforms and back-substitute into output.
@@ -391,12 +401,13 @@ protected:
   std::vector<double> EffectiveRotations;          // 4 per anchor, of the last execution
   std::vector<double> EffectiveScales;             // 1 per anchor
 
-  struct Internals;
-  std::unique_ptr<Internals> Internal;
   vtkMultiProcessController* Controller = nullptr;
-  std::unique_ptr<vtkMaterialDeformParallel::DeformState> Parallel; // MPI: the global mesh (rank 0)
 
 private:
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+  std::unique_ptr<vtkMaterialDeformParallel::DeformState> Parallel; // MPI: the global mesh (rank 0)
+
   vtkMaterialDeform(const vtkMaterialDeform&) = delete;
   void operator=(const vtkMaterialDeform&) = delete;
 };

@@ -1,5 +1,7 @@
 #include "vtkMaterialDeformParallel.h"
 
+#include "vtkMaterialDeformAdapter.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCommunicator.h"
@@ -890,17 +892,6 @@ int DeformState::Execute(vtkObject* self,
 
 namespace
 {
-/// Temporal mode: exactly one pose connection whose source has time steps (as the filter).
-int TimeSteps(vtkInformationVector* poses)
-{
-  if (poses->GetNumberOfInformationObjects() != 1)
-  {
-    return 0;
-  }
-  vtkInformation* info = poses->GetInformationObject(0);
-  return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
-}
-
 /// This rank's check of a pose piece against its reference piece (the pieces must be split
 /// the same way: same local points and triangles). Empty string if it fits.
 std::string CheckPosePiece(vtkPolyData* reference, vtkPolyData* pose)
@@ -1031,7 +1022,7 @@ int LearnState::Execute(vtkObject* self,
   vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* edges = vtkPolyData::GetData(outputVector, 1);
-  const int steps = TimeSteps(inputVector[1]);
+  const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
   const int connections = inputVector[1]->GetNumberOfInformationObjects();
   const bool firstPass = steps == 0 || M.currentTimeIndex == 0;
   // Ends the sequence on every rank (the serial filter's stop(false)).

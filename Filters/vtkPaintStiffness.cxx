@@ -16,7 +16,7 @@
 #include "vtkSelectionNode.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 
 #include "Girth.h"
 #include "Paint.h"
@@ -75,16 +75,7 @@ int vtkPaintStiffness::RequestUpdateExtent(vtkInformation*, vtkInformationVector
 {
   // Distances along the surface need the whole mesh: every rank asks for all of it, rank 0
   // paints (RequestData).
-  for (int port = 0; port < 2; ++port)
-  {
-    for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
-    {
-      vtkInformation* info = inputVector[port]->GetInformationObject(c);
-      info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
-      info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
-      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
-    }
-  }
+  vtkMaterialDeformDetail::RequestWholeInput(inputVector, 2);
   return 1;
 }
 

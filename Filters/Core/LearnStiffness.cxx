@@ -1,5 +1,6 @@
 #include "LearnStiffness.h"
 
+#include "Messages.h"
 #include "Stiffness.h"
 
 #include <Eigen/Geometry>
@@ -15,18 +16,9 @@ namespace mdcore
 {
 namespace
 {
-template<typename... Parts>
-std::string Cat(const Parts&... parts)
-{
-  std::ostringstream s;
-  s.precision(17);
-  (s << ... << parts);
-  return s.str();
-}
-
 std::string PointText(const Eigen::RowVector3d& p)
 {
-  return Cat("(", p[0], ", ", p[1], ", ", p[2], ")");
+  return cat("(", p[0], ", ", p[1], ", ", p[2], ")");
 }
 
 /// Higham's scaled Newton iteration X <- (g X + (g X)^-T) / 2, g = det(X)^(-1/3), for the
@@ -230,15 +222,15 @@ Report StiffnessLearner::begin(const Points& V,
   { return faceLabel.size() == static_cast<size_t>(F.rows()) ? faceLabel[f] : static_cast<long long>(f); };
   if (V.rows() == 0 || F.rows() == 0)
   {
-    return report.fail(Cat("the reference mesh is empty (", V.rows(), " points, ", F.rows(), " triangles)"));
+    return report.fail(cat("the reference mesh is empty (", V.rows(), " points, ", F.rows(), " triangles)"));
   }
   if (!(options.percentile >= 0.0 && options.percentile <= 100.0))
   {
-    return report.fail(Cat("Percentile must be in [0, 100] (it is ", options.percentile, ")"));
+    return report.fail(cat("Percentile must be in [0, 100] (it is ", options.percentile, ")"));
   }
   if (!(options.epsilon > 0.0 && options.epsilon <= 1.0))
   {
-    return report.fail(Cat("Epsilon must be in (0, 1] (it is ", options.epsilon, ")"));
+    return report.fail(cat("Epsilon must be in (0, 1] (it is ", options.epsilon, ")"));
   }
   const int n = static_cast<int>(V.rows());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -247,7 +239,7 @@ Report StiffnessLearner::begin(const Points& V,
   {
     if (!V.row(p).allFinite())
     {
-      return report.fail(Cat("reference point ", p, " is not finite ", PointText(V.row(p))));
+      return report.fail(cat("reference point ", p, " is not finite ", PointText(V.row(p))));
     }
   }
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -258,11 +250,11 @@ Report StiffnessLearner::begin(const Points& V,
       if (p < 0 || p >= n)
       {
         return report.fail(
-          Cat("reference cell ", label(f), " uses point ", p, ", which does not exist (", n, " points)"));
+          cat("reference cell ", label(f), " uses point ", p, ", which does not exist (", n, " points)"));
       }
       if (!V.row(p).allFinite())
       {
-        return report.fail(Cat("reference point ", p, " is not finite ", PointText(V.row(p))));
+        return report.fail(cat("reference point ", p, " is not finite ", PointText(V.row(p))));
       }
       lo = lo.cwiseMin(V.row(p).transpose());
       hi = hi.cwiseMax(V.row(p).transpose());
@@ -271,7 +263,7 @@ Report StiffnessLearner::begin(const Points& V,
   const double diagonal2 = (hi - lo).squaredNorm();
   if (F.rows() > 0 && !((hi - lo).stableNorm() >= 1e-50 && (hi - lo).stableNorm() <= 1e50))
   {
-    return report.fail(Cat("the reference mesh's size (bounding-box diagonal ",
+    return report.fail(cat("the reference mesh's size (bounding-box diagonal ",
       (hi - lo).stableNorm(),
       ") is outside 1e-50 to 1e50, where squared lengths overflow or underflow double precision: scale the "
       "coordinates (e.g. with a Transform filter)"));
@@ -283,7 +275,7 @@ Report StiffnessLearner::begin(const Points& V,
     const double area = 0.5 * (b - a).cross(c - a).norm();
     if (!(area > 1e-14 * diagonal2))
     {
-      return report.fail(Cat("reference cell ",
+      return report.fail(cat("reference cell ",
         label(f),
         " is degenerate (area ",
         area,
@@ -321,12 +313,12 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
   Report report;
   if (!this->Begun)
   {
-    return report.fail(Cat(poseName, ": no reference mesh (call begin first)"));
+    return report.fail(cat(poseName, ": no reference mesh (call begin first)"));
   }
   if (pose.rows() != this->NumPoints)
   {
     const Eigen::Index first = std::min<Eigen::Index>(pose.rows(), this->NumPoints);
-    return report.fail(Cat(poseName,
+    return report.fail(cat(poseName,
       " has ",
       pose.rows(),
       " points; the reference has ",
@@ -340,7 +332,7 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
   {
     if (!pose.row(p).allFinite())
     {
-      return report.fail(Cat(poseName, ": point ", p, " is not finite ", PointText(pose.row(p))));
+      return report.fail(cat(poseName, ": point ", p, " is not finite ", PointText(pose.row(p))));
     }
   }
   const auto runFor = [this](Eigen::Index count, const std::function<void(Eigen::Index, Eigen::Index)>& body)
@@ -377,7 +369,7 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
   {
     if (!std::isfinite(shear[f]) || !this->Q[f].allFinite())
     {
-      return report.fail(Cat(poseName,
+      return report.fail(cat(poseName,
         ": the deformation of cell ",
         this->FaceLabel.size() == static_cast<size_t>(m) ? this->FaceLabel[f] : static_cast<long long>(f),
         " overflows double precision (shear ",
@@ -388,7 +380,7 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
   if (progress && !progress(0.6))
   {
     report.aborted = true;
-    return report.fail(Cat(poseName, ": aborted"));
+    return report.fail(cat(poseName, ": aborted"));
   }
 
   // Per dual edge: ||Q_i − Q_j||², and with anisotropy its split over the axes by the rotation
@@ -486,7 +478,7 @@ Report learn_stiffness(const Points& V,
   for (size_t s = 0; s < poses.size(); ++s)
   {
     const auto within = [&](double f) { return !progress || progress((static_cast<double>(s) + f) / count); };
-    report = learner.add_pose(poses[s], Cat("pose ", s), within);
+    report = learner.add_pose(poses[s], cat("pose ", s), within);
     if (!report.ok)
     {
       return report;

@@ -1,6 +1,7 @@
 // One way to print numbers and id lists in the core's messages.
 #pragma once
 
+#include <charconv>
 #include <cstddef>
 #include <sstream>
 #include <string>
@@ -8,14 +9,45 @@
 
 namespace mdcore
 {
-/// The parts streamed one after the other; doubles with 17 significant digits (round trip).
+namespace detail
+{
+/// Doubles in the shortest form that reads back to the same value ("0.1", "1e-06",
+/// "0.30000000000000004"): exact, and as short as the number allows.
+inline void append(std::string& out, double value)
+{
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  out.append(text, end);
+}
+inline void append(std::string& out, float value)
+{
+  append(out, static_cast<double>(value));
+}
+inline void append(std::string& out, const char* text)
+{
+  out += text;
+}
+inline void append(std::string& out, const std::string& text)
+{
+  out += text;
+}
+template<typename Part>
+void append(std::string& out, const Part& part)
+{
+  std::ostringstream s;
+  s << part;
+  out += s.str();
+}
+} // namespace detail
+
+/// The one message formatter of the project (core and filters): the parts one after the
+/// other, doubles as detail::append prints them.
 template<typename... Parts>
 std::string cat(const Parts&... parts)
 {
-  std::ostringstream s;
-  s.precision(17);
-  (s << ... << parts);
-  return s.str();
+  std::string out;
+  (detail::append(out, parts), ...);
+  return out;
 }
 
 /// "3, 8, 9" for the first ids of `total` (ids holds at most the first five); " ..." when

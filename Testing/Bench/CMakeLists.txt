@@ -1,7 +1,7 @@
 # Performance benchmark of the core (run it by hand on a Release build; it is not a timed
 # test). Bench.Smoke only checks that the smallest cases run. The torus soup rows weld their
 # input with the filters' own code (Triangulate, WeldPoints, VertexPositions of the module's
-# private header vtkMaterialDeformInternals.h).
+# private header vtkMaterialDeformAdapter.h).
 add_executable(bench bench.cxx)
 target_include_directories(bench PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_link_libraries(bench PRIVATE MaterialDeformCore MaterialDeform::Filters VTK::CommonCore VTK::CommonDataModel)

@@ -3,7 +3,7 @@
 // the same factor, Eigen's own SimplicialLDLT 3-column solve of the same matrix, and peak memory.
 // Every (mesh, backend) case runs in a fresh child process so that VmHWM is that case's own.
 // Each torus also runs as a triangle soup (3 points per face) that the filters' own welding
-// code (vtkMaterialDeformInternals.h) merges back into the torus before the same problem: the
+// code (vtkMaterialDeformAdapter.h) merges back into the torus before the same problem: the
 // cost of MergePoints beside the indexed row, and a check that the weld reproduces the torus.
 //
 //   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]
@@ -11,7 +11,7 @@
 #include "MaterialDeformer.h"
 #include "ObjReader.h"
 #include "Shapes.h"
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 
 #include "vtkCellArray.h"
 #include "vtkDoubleArray.h"

@@ -1,23 +1,22 @@
-// Private to the MaterialDeform::Filters module: what vtkMaterialDeform and its
-// subclasses share (input triangulation, selection to anchors, stiffness arrays, the cache).
-#ifndef vtkMaterialDeformInternals_h
-#define vtkMaterialDeformInternals_h
+// Private to the MaterialDeform::Filters module: the one adapter between VTK data and the
+// VTK-free core that all four filters and the parallel path use (triangulation and welding,
+// selections to triangles, stiffness arrays, points conversion, messages, pipeline helpers).
+#ifndef vtkMaterialDeformAdapter_h
+#define vtkMaterialDeformAdapter_h
 
-#include "vtkMaterialDeform.h"
+#include "vtkType.h"
 
-#include "DragSolver.h"
+#include "Attachment.h"
 #include "MaterialDeformer.h"
 #include "Messages.h"
-#include "UnionFind.h"
 
-#include <sstream>
 #include <string>
-#include <tuple>
-#include <utility>
 #include <vector>
 
 class vtkAlgorithm;
+class vtkInformationVector;
 class vtkDataArray;
+class vtkPoints;
 class vtkPolyData;
 class vtkSelection;
 class vtkSelectionNode;
@@ -26,14 +25,6 @@ namespace vtkMaterialDeformDetail
 {
 constexpr int ShearArrayIndex = 0;
 constexpr int BendingArrayIndex = 1;
-
-template<typename... Parts>
-std::string Cat(const Parts&... parts)
-{
-  std::ostringstream s;
-  (s << ... << parts);
-  return s.str();
-}
 
 /// Coincident input points as one vertex of the solve (the MergePoints property): the vertex
 /// of every input point, and the first (lowest-numbered) point of every vertex, which gives
@@ -145,41 +136,13 @@ bool BendingFromArray(vtkDataArray* array,
   const mdcore::DeformProblem& problem,
   Eigen::VectorXd& bending,
   std::string& error);
+/// Asks every input connection of ports [0, numPorts) for the whole data set (piece 0 of 1,
+/// no ghosts): for filters whose result is global (distances, learned percentiles).
+void RequestWholeInput(vtkInformationVector** inputVector, int numPorts);
+
+/// Temporal mode of a pose port: its number of time steps when it has exactly one connection
+/// whose source has time steps, else 0.
+int NumberOfTimeSteps(vtkInformationVector* poses);
 } // namespace vtkMaterialDeformDetail
-
-struct vtkMaterialDeform::Internals
-{
-  struct Key
-  {
-    // The arrays the factorizations read, by (object, MTime). ParaView shallow-copies the
-    // input on every execution (its own MTime changes), but the arrays stay the same objects
-    // until upstream really changes; MTimes are global and monotonic, so no reuse aliasing.
-    std::vector<std::pair<const void*, vtkMTimeType>> arrays;
-    vtkSelection* selection = nullptr;
-    vtkMTimeType selectionTime = 0;
-    vtkSelection* region = nullptr;
-    vtkMTimeType regionTime = 0;
-    std::string anchorArray;
-    std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
-    std::vector<int> pinned;
-    double merge = -1.0; // MergeTolerance, or -1 with MergePoints off
-    int freeComponents = 0;
-
-    auto tie() const
-    {
-      return std::tie(
-        arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned, merge, freeComponents);
-    }
-    bool operator==(const Key& o) const { return this->tie() == o.tie(); }
-  };
-  Key key;
-  bool valid = false;
-  mdcore::MaterialDeformer deformer;
-  mdcore::DragSolver drag; ///< caches the functionals' rest data per preparation
-  vtkMaterialDeformDetail::Triangulation tris;
-  std::vector<mdcore::Attachment> follow; ///< FreeComponents = Follow: the components carried
-  int numAnchors = 0;
-  std::vector<std::string> prepareWarnings;
-};
 
 #endif

@@ -1,4 +1,4 @@
-#include "vtkMaterialDeformInternals.h"
+#include "vtkMaterialDeformAdapter.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -8,6 +8,7 @@
 #include "vtkIdList.h"
 #include "vtkMergePoints.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -18,10 +19,12 @@
 #include "vtkSmartPointer.h"
 #include "vtkStaticCellLocator.h"
 #include "vtkStaticPointLocator.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkDoubleArray.h"
 
 #include "DualGraph.h"
 #include "Stiffness.h"
+#include "UnionFind.h"
 
 #include <algorithm>
 #include <cmath>
@@ -503,7 +506,7 @@ std::string IdsBeyondInput(vtkPolyData* input, vtkSelectionNode* node)
   {
     return {};
   }
-  return Cat(beyond,
+  return mdcore::cat(beyond,
     cells ? " cell" : " point",
     " ids beyond the input's ",
     count,
@@ -559,7 +562,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   }
   if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS && association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
-    error = Cat(what, " array '", name, "': only point or cell data can hold stiffness");
+    error = mdcore::cat(what, " array '", name, "': only point or cell data can hold stiffness");
     return false;
   }
   vtkDataSetAttributes* data = association == vtkDataObject::FIELD_ASSOCIATION_POINTS
@@ -569,7 +572,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
   if (!array)
   {
     vtkAbstractArray* other = data->GetAbstractArray(name);
-    error = other ? Cat(what,
+    error = other ? mdcore::cat(what,
                       " array '",
                       name,
                       "' (",
@@ -577,7 +580,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
                       ") is not numeric (",
                       other->GetClassName(),
                       "): stiffness needs numbers")
-                  : Cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
+                  : mdcore::cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
     array = nullptr;
     return false;
   }
@@ -585,7 +588,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
     association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
   if (array->GetNumberOfTuples() != expected)
   {
-    error = Cat(what,
+    error = mdcore::cat(what,
       " array '",
       name,
       "' (",
@@ -608,7 +611,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
                                                       : nc == 1;
   if (!valid)
   {
-    error = Cat(what,
+    error = mdcore::cat(what,
       " array '",
       name,
       "' (",
@@ -628,7 +631,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
       const double v = array->GetComponent(t, c);
       if (!(std::isfinite(v) && v > 0.0))
       {
-        error = Cat(what,
+        error = mdcore::cat(what,
           " array '",
           name,
           "' has the value ",
@@ -636,7 +639,7 @@ bool GetStiffnessArray(vtkAlgorithm* self,
           " at ",
           cells ? "cell " : "point ",
           t,
-          nc > 1 ? Cat(" component ", c) : std::string(),
+          nc > 1 ? mdcore::cat(" component ", c) : std::string(),
           "; stiffness must be a finite number > 0");
         return false;
       }
@@ -717,7 +720,7 @@ bool BendingFromArray(vtkDataArray* array,
   {
     if (!tris.allTriangles)
     {
-      error = Cat("Bending stiffness array '",
+      error = mdcore::cat("Bending stiffness array '",
         array->GetName(),
         "' has 3 components (one per face edge), which needs a triangle mesh; cell ",
         tris.firstTriangulated,
@@ -737,5 +740,31 @@ bool BendingFromArray(vtkDataArray* array,
   }
   bending = mdcore::bending_from_faces(problem.duals, FaceValues(array, tris, c0));
   return true;
+}
+
+void RequestWholeInput(vtkInformationVector** inputVector, int numPorts)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  for (int port = 0; port < numPorts; ++port)
+  {
+    for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
+    {
+      vtkInformation* info = inputVector[port]->GetInformationObject(c);
+      info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+      info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    }
+  }
+}
+
+int NumberOfTimeSteps(vtkInformationVector* poses)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  if (poses->GetNumberOfInformationObjects() != 1)
+  {
+    return 0;
+  }
+  vtkInformation* info = poses->GetInformationObject(0);
+  return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
 }
 } // namespace vtkMaterialDeformDetail
