@@ -5,6 +5,6 @@ set(classes
   vtkPaintStiffness)
 vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}
-  SOURCES vtkMaterialDeformAdapter.cxx vtkMaterialDeformParallel.cxx
-  PRIVATE_HEADERS vtkMaterialDeformAdapter.h vtkMaterialDeformParallel.h)
+  SOURCES vtkMaterialDeformAdapter.cxx vtkMaterialDeformFreeComponents.cxx vtkMaterialDeformSolve.cxx vtkMaterialDeformParallel.cxx
+  PRIVATE_HEADERS vtkMaterialDeformAdapter.h vtkMaterialDeformInternals.h vtkMaterialDeformParallel.h)
 vtk_module_link(MaterialDeform::Filters PRIVATE MaterialDeformCore)

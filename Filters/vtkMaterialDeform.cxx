@@ -20,6 +20,7 @@
 #include "vtkSelectionNode.h"
 
 #include "vtkMaterialDeformAdapter.h"
+#include "vtkMaterialDeformInternals.h"
 #include "vtkMaterialDeformParallel.h"
 
 #include "DragSolver.h"
@@ -34,41 +35,6 @@
 #include <sstream>
 #include <string>
 #include <tuple>
-
-struct vtkMaterialDeform::Internals
-{
-  struct Key
-  {
-    // The arrays the factorizations read, by (object, MTime). ParaView shallow-copies the
-    // input on every execution (its own MTime changes), but the arrays stay the same objects
-    // until upstream really changes; MTimes are global and monotonic, so no reuse aliasing.
-    std::vector<std::pair<const void*, vtkMTimeType>> arrays;
-    vtkSelection* selection = nullptr;
-    vtkMTimeType selectionTime = 0;
-    vtkSelection* region = nullptr;
-    vtkMTimeType regionTime = 0;
-    std::string anchorArray;
-    std::vector<std::pair<std::string, int>> arrayChoices; // (name, association) per stiffness array
-    std::vector<int> pinned;
-    double merge = -1.0; // MergeTolerance, or -1 with MergePoints off
-    int freeComponents = 0;
-
-    auto tie() const
-    {
-      return std::tie(
-        arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned, merge, freeComponents);
-    }
-    bool operator==(const Key& o) const { return this->tie() == o.tie(); }
-  };
-  Key key;
-  bool valid = false;
-  mdcore::MaterialDeformer deformer;
-  mdcore::DragSolver drag; ///< caches the functionals' rest data per preparation
-  vtkMaterialDeformDetail::Triangulation tris;
-  std::vector<mdcore::Attachment> follow; ///< FreeComponents = Follow: the components carried
-  int numAnchors = 0;
-  std::vector<std::string> prepareWarnings;
-};
 
 vtkStandardNewMacro(vtkMaterialDeform);
 vtkCxxSetObjectMacro(vtkMaterialDeform, Controller, vtkMultiProcessController);
@@ -316,6 +282,35 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
   I.prepareWarnings.clear();
   I.numAnchors = 0;
   this->UpdateProgress(0.0);
+  vtkLogScopeF(TRACE, "MaterialDeform: prepare");
+  mdcore::DeformProblem problem;
+  if (!this->TriangulateInput(input))
+  {
+    return false;
+  }
+  this->InitializeProblem(input, problem);
+  if (!this->ReadAnchors(input, selection, problem) ||
+      !this->ReadRegion(input, vtkSelection::GetData(inputVector[2], 0), problem))
+  {
+    return false;
+  }
+  vtkLogF(TRACE, "%d anchors", problem.numAnchors);
+  if (this->FreeComponents == FREE_FOLLOW && problem.numAnchors > 0)
+  {
+    this->FollowFreeComponents(problem);
+  }
+  if (!this->ReadPins(problem) || !this->ReadStiffness(input, problem) ||
+      !this->CompleteProblem(input, I.tris, problem))
+  {
+    return false;
+  }
+  this->UpdateProgress(0.1);
+  return !this->CheckAbort() && this->Factor(std::move(problem));
+}
+
+bool vtkMaterialDeform::TriangulateInput(vtkPolyData* input)
+{
+  Internals& I = *this->Internal;
   const vtkIdType numCells = input->GetNumberOfCells();
   if (input->GetNumberOfPoints() == 0 || numCells == 0)
   {
@@ -323,7 +318,6 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
                                               << " cells): MaterialDeform needs triangles.");
     return false;
   }
-  vtkLogScopeF(TRACE, "MaterialDeform: prepare");
   I.tris = Triangulate(input);
   WeldPoints(input, this->MergePoints, this->MergeTolerance, I.tris);
   I.follow.clear();
@@ -369,219 +363,257 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
       T.firstCollapsedCell,
       "): they are left out of the solve and their points move with the vertices they merged into."));
   }
-
-  mdcore::DeformProblem problem;
-  const int n = T.weld.NumberOfVertices();
-  problem.rest = VertexPositions(input->GetPoints(), T.weld);
-  problem.faces = T.faces;
-  problem.duals = mdcore::dual_edges(problem.faces, n);
-  problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
-  problem.pointLabel.assign(T.weld.firstPoint.begin(), T.weld.firstPoint.end());
   this->UpdateProgress(0.05);
-
   // Point messages, not scopes: a scope left open by an early error return would unbalance
   // the logger's scope stack.
-  vtkLogF(TRACE, "triangulated: %d triangles, %zu dual edges", m, problem.duals.size());
-  // ---- anchors
-  problem.anchorOfFace = Eigen::VectorXi::Constant(m, -1);
-  int k = 0;
-  if (selection)
-  {
-    std::vector<char> selected;
-    std::vector<int> parent(m);
-    mdcore::IdSample beyondNodes, overlapNodes;
-    std::string firstBeyond, firstOverlapText;
-    for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
-    {
-      std::string error;
-      vtkSelectionNode* selNode = selection->GetNode(node);
-      if (!SelectedTriangles(input, selNode, T, selected, error))
-      {
-        vtkErrorMacro("Selection node " << node << ": " << error);
-        return false;
-      }
-      const std::string beyond = IdsBeyondInput(input, selNode);
-      if (std::find(selected.begin(), selected.end(), 1) == selected.end())
-      {
-        vtkErrorMacro("Selection node " << node << " (of " << selection->GetNumberOfNodes()
-                                        << ") selects no triangles of the input, so it gives no anchor"
-                                        << (beyond.empty() ? "" : " (" + beyond + ")")
-                                        << (selNode->GetFieldType() == vtkSelectionNode::POINT
-                                               ? " (a point selection selects the faces whose three points are all "
-                                                 "selected)."
-                                               : "."));
-        return false;
-      }
-      if (!beyond.empty())
-      {
-        beyondNodes.add(node);
-        firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
-      }
-      // Edge-connected components of the node's faces, numbered by smallest cell id
-      // (triangles are in cell id order, so by smallest triangle index).
-      std::iota(parent.begin(), parent.end(), 0);
-      for (const mdcore::DualEdge& e : problem.duals)
-      {
-        if (selected[e.face[0]] && selected[e.face[1]])
-        {
-          parent[mdcore::find_root(parent, e.face[0])] = mdcore::find_root(parent, e.face[1]);
-        }
-      }
-      std::vector<int> anchorOfRoot(m, -1);
-      int overlaps = 0, firstOverlap = -1;
-      for (int f = 0; f < m; ++f)
-      {
-        if (!selected[f])
-        {
-          continue;
-        }
-        if (problem.anchorOfFace[f] >= 0)
-        {
-          if (overlaps++ == 0)
-          {
-            firstOverlap = f;
-          }
-          continue;
-        }
-        // A component numbered by its first face not taken by an earlier node (one that lies
-        // wholly in earlier nodes gives no anchor, rather than an empty one).
-        const int r = mdcore::find_root(parent, f);
-        if (anchorOfRoot[r] < 0)
-        {
-          anchorOfRoot[r] = k++;
-        }
-        problem.anchorOfFace[f] = anchorOfRoot[r];
-      }
-      if (overlaps > 0)
-      {
-        if (overlapNodes.empty())
-        {
-          firstOverlapText =
-            mdcore::cat(overlaps, " triangles (the first in cell ", T.cellOfTriangle[firstOverlap], ")");
-        }
-        overlapNodes.add(node);
-      }
-    }
-    if (!beyondNodes.empty())
-    {
-      this->Warn(mdcore::cat(beyondNodes.count == 1 ? "Selection node " : "Selection nodes ",
-        beyondNodes.ids(),
-        ": ",
-        firstBeyond,
-        beyondNodes.count == 1 ? "." : " (in the first of them)."));
-    }
-    if (!overlapNodes.empty())
-    {
-      const bool one = overlapNodes.count == 1;
-      this->Warn(mdcore::cat(one ? "Selection node " : "Selection nodes ",
-        overlapNodes.ids(),
-        one ? " overlaps an earlier node in " : " overlap earlier nodes, the first of them in ",
-        firstOverlapText,
-        ": they stay in the earlier anchor."));
-    }
-  }
-  else
-  {
-    vtkDataArray* ids = this->AnchorIdArray ? input->GetCellData()->GetArray(this->AnchorIdArray) : nullptr;
-    if (!ids && this->AnchorIdArray && input->GetCellData()->GetAbstractArray(this->AnchorIdArray))
-    {
-      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' is not numeric ("
-                                        << input->GetCellData()->GetAbstractArray(this->AnchorIdArray)->GetClassName()
-                                        << "): it must be an integer cell array with 1 component.");
-      return false;
-    }
-    if (!ids)
-    {
-      vtkErrorMacro("No anchors: connect a selection of anchor cells to the Selection input, or give an integer "
-                    "cell array named by AnchorIdArray (currently '"
-                    << (this->AnchorIdArray ? this->AnchorIdArray : "") << "', not in the input's cell data).");
-      return false;
-    }
-    if (!IsIntegerType(ids->GetDataType()) || ids->GetNumberOfComponents() != 1)
-    {
-      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray
-                                        << "' must be an integer cell array with 1 component (it is "
-                                        << ids->GetDataTypeAsString() << " with " << ids->GetNumberOfComponents()
-                                        << " components).");
-      return false;
-    }
-    for (int f = 0; f < m; ++f)
-    {
-      const double v = ids->GetTuple1(T.cellOfTriangle[f]);
-      if (v >= 0)
-      {
-        if (v > 1e7)
-        {
-          vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' gives cell " << T.cellOfTriangle[f]
-                                            << " the anchor id " << v << ": too large.");
-          return false;
-        }
-        problem.anchorOfFace[f] = static_cast<int>(v);
-        k = std::max(k, static_cast<int>(v) + 1);
-      }
-    }
-    if (k == 0)
-    {
-      vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' marks no cell as an anchor (all values < 0).");
-      return false;
-    }
-  }
-  problem.numAnchors = k;
-  I.numAnchors = k;
+  vtkLogF(TRACE, "triangulated: %d triangles", m);
+  return true;
+}
 
-  // ---- region of interest: the union of its nodes' triangles
-  if (vtkSelection* region = vtkSelection::GetData(inputVector[2], 0))
+void vtkMaterialDeform::InitializeProblem(vtkPolyData* input, mdcore::DeformProblem& problem)
+{
+  const Triangulation& T = this->Internal->tris;
+  problem.rest = VertexPositions(input->GetPoints(), T.weld);
+  problem.faces = T.faces;
+  problem.duals = mdcore::dual_edges(problem.faces, T.weld.NumberOfVertices());
+  problem.faceLabel.assign(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
+  problem.pointLabel.assign(T.weld.firstPoint.begin(), T.weld.firstPoint.end());
+}
+
+bool vtkMaterialDeform::ReadAnchors(vtkPolyData* input, vtkSelection* selection, mdcore::DeformProblem& problem)
+{
+  const Triangulation& T = this->Internal->tris;
+  problem.anchorOfFace = Eigen::VectorXi::Constant(T.faces.rows(), -1);
+  problem.numAnchors = 0;
+  const bool ok =
+    selection ? this->AnchorsFromSelection(input, selection, problem) : this->AnchorsFromArray(input, problem);
+  this->Internal->numAnchors = problem.numAnchors;
+  return ok;
+}
+
+namespace
+{
+/// Numbers the edge-connected components of the `selected` faces that no earlier node took
+/// as anchors numAnchors, numAnchors + 1, ... (by their first face; faces are in cell id
+/// order), in anchorOfFace. Faces an earlier node took stay in its anchor: returns how many,
+/// and the first in `firstOverlap`.
+int AddSelectedAnchors(const std::vector<char>& selected,
+  const std::vector<mdcore::DualEdge>& duals,
+  Eigen::VectorXi& anchorOfFace,
+  int& numAnchors,
+  int& firstOverlap)
+{
+  const int m = static_cast<int>(anchorOfFace.size());
+  std::vector<int> parent(m);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const mdcore::DualEdge& e : duals)
   {
-    problem.region.assign(m, 0);
-    std::vector<char> selected;
-    for (unsigned int node = 0; node < region->GetNumberOfNodes(); ++node)
+    if (selected[e.face[0]] && selected[e.face[1]])
     {
-      std::string error;
-      if (!SelectedTriangles(input, region->GetNode(node), T, selected, error))
-      {
-        vtkErrorMacro("RegionOfInterest node " << node << ": " << error);
-        return false;
-      }
-      for (int f = 0; f < m; ++f)
-      {
-        problem.region[f] = problem.region[f] || selected[f];
-      }
+      parent[mdcore::find_root(parent, e.face[0])] = mdcore::find_root(parent, e.face[1]);
     }
-    if (std::find(problem.region.begin(), problem.region.end(), 1) == problem.region.end())
+  }
+  std::vector<int> anchorOfRoot(m, -1);
+  int overlaps = 0;
+  for (int f = 0; f < m; ++f)
+  {
+    if (!selected[f])
     {
-      vtkErrorMacro("RegionOfInterest selects no triangles of the input ("
-                    << region->GetNumberOfNodes()
-                    << " nodes): select the cells to deform, or disconnect it to deform the whole mesh.");
+      continue;
+    }
+    if (anchorOfFace[f] >= 0)
+    {
+      firstOverlap = overlaps++ == 0 ? f : firstOverlap;
+      continue;
+    }
+    // A component numbered by its first face not taken by an earlier node (one that lies
+    // wholly in earlier nodes gives no anchor, rather than an empty one).
+    const int r = mdcore::find_root(parent, f);
+    if (anchorOfRoot[r] < 0)
+    {
+      anchorOfRoot[r] = numAnchors++;
+    }
+    anchorOfFace[f] = anchorOfRoot[r];
+  }
+  return overlaps;
+}
+} // namespace
+
+bool vtkMaterialDeform::AnchorsFromSelection(vtkPolyData* input,
+  vtkSelection* selection,
+  mdcore::DeformProblem& problem)
+{
+  const Triangulation& T = this->Internal->tris;
+  std::vector<char> selected;
+  mdcore::IdSample beyondNodes, overlapNodes;
+  std::string firstBeyond, firstOverlapText;
+  for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
+  {
+    std::string error;
+    vtkSelectionNode* selNode = selection->GetNode(node);
+    if (!SelectedTriangles(input, selNode, T, selected, error))
+    {
+      vtkErrorMacro("Selection node " << node << ": " << error);
       return false;
     }
+    const std::string beyond = IdsBeyondInput(input, selNode);
+    if (std::find(selected.begin(), selected.end(), 1) == selected.end())
+    {
+      vtkErrorMacro("Selection node " << node << " (of " << selection->GetNumberOfNodes()
+                                      << ") selects no triangles of the input, so it gives no anchor"
+                                      << (beyond.empty() ? "" : " (" + beyond + ")")
+                                      << (selNode->GetFieldType() == vtkSelectionNode::POINT
+                                             ? " (a point selection selects the faces whose three points are all "
+                                               "selected)."
+                                             : "."));
+      return false;
+    }
+    if (!beyond.empty())
+    {
+      beyondNodes.add(node);
+      firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
+    }
+    int firstOverlap = -1;
+    const int overlaps =
+      AddSelectedAnchors(selected, problem.duals, problem.anchorOfFace, problem.numAnchors, firstOverlap);
+    if (overlaps > 0)
+    {
+      if (overlapNodes.empty())
+      {
+        firstOverlapText = mdcore::cat(overlaps, " triangles (the first in cell ", T.cellOfTriangle[firstOverlap], ")");
+      }
+      overlapNodes.add(node);
+    }
   }
-
-  vtkLogF(TRACE, "%d anchors", k);
-  // ---- components without an anchor (Follow): out of the solve, carried afterwards
-  if (this->FreeComponents == FREE_FOLLOW && k > 0)
+  if (!beyondNodes.empty())
   {
-    mdcore::IdSample followed, stranded;
-    I.follow = SplitFreeComponents(problem, T, followed, stranded);
-    if (!followed.empty())
+    this->Warn(mdcore::cat(beyondNodes.count == 1 ? "Selection node " : "Selection nodes ",
+      beyondNodes.ids(),
+      ": ",
+      firstBeyond,
+      beyondNodes.count == 1 ? "." : " (in the first of them)."));
+  }
+  if (!overlapNodes.empty())
+  {
+    const bool one = overlapNodes.count == 1;
+    this->Warn(mdcore::cat(one ? "Selection node " : "Selection nodes ",
+      overlapNodes.ids(),
+      one ? " overlaps an earlier node in " : " overlap earlier nodes, the first of them in ",
+      firstOverlapText,
+      ": they stay in the earlier anchor."));
+  }
+  return true;
+}
+
+bool vtkMaterialDeform::AnchorsFromArray(vtkPolyData* input, mdcore::DeformProblem& problem)
+{
+  const Triangulation& T = this->Internal->tris;
+  vtkDataArray* ids = this->AnchorIdArray ? input->GetCellData()->GetArray(this->AnchorIdArray) : nullptr;
+  if (!ids && this->AnchorIdArray && input->GetCellData()->GetAbstractArray(this->AnchorIdArray))
+  {
+    vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' is not numeric ("
+                                      << input->GetCellData()->GetAbstractArray(this->AnchorIdArray)->GetClassName()
+                                      << "): it must be an integer cell array with 1 component.");
+    return false;
+  }
+  if (!ids)
+  {
+    vtkErrorMacro("No anchors: connect a selection of anchor cells to the Selection input, or give an integer "
+                  "cell array named by AnchorIdArray (currently '"
+                  << (this->AnchorIdArray ? this->AnchorIdArray : "") << "', not in the input's cell data).");
+    return false;
+  }
+  if (!IsIntegerType(ids->GetDataType()) || ids->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(
+      "Anchor id array '" << this->AnchorIdArray << "' must be an integer cell array with 1 component (it is "
+                          << ids->GetDataTypeAsString() << " with " << ids->GetNumberOfComponents() << " components).");
+    return false;
+  }
+  for (Eigen::Index f = 0; f < problem.anchorOfFace.size(); ++f)
+  {
+    const double v = ids->GetTuple1(T.cellOfTriangle[f]);
+    if (v >= 0)
     {
-      const bool one = followed.count == 1;
-      this->Warn(mdcore::cat(followed.count,
-        one ? " connected component" : " connected components",
-        " without an anchor (the first cell of each: ",
-        followed.ids(),
-        one ? ") follows the anchored surface nearest to it" : ") follow the anchored surface nearest to them",
-        " (FreeComponents = Follow)."));
-    }
-    if (!stranded.empty())
-    {
-      this->Warn(mdcore::cat(stranded.count,
-        " connected components without an anchor (the first cell of each: ",
-        stranded.ids(),
-        ") keep their rest positions: no anchored face has a positive area to follow."));
+      if (v > 1e7)
+      {
+        vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' gives cell " << T.cellOfTriangle[f]
+                                          << " the anchor id " << v << ": too large.");
+        return false;
+      }
+      problem.anchorOfFace[f] = static_cast<int>(v);
+      problem.numAnchors = std::max(problem.numAnchors, static_cast<int>(v) + 1);
     }
   }
-  const int numSolvedFaces = static_cast<int>(T.faces.rows());
-  // ---- pinned anchors
+  if (problem.numAnchors == 0)
+  {
+    vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' marks no cell as an anchor (all values < 0).");
+    return false;
+  }
+  return true;
+}
+
+bool vtkMaterialDeform::ReadRegion(vtkPolyData* input, vtkSelection* region, mdcore::DeformProblem& problem)
+{
+  if (!region)
+  {
+    return true;
+  }
+  // The union of its nodes' triangles.
+  const Triangulation& T = this->Internal->tris;
+  const Eigen::Index m = T.faces.rows();
+  problem.region.assign(m, 0);
+  std::vector<char> selected;
+  for (unsigned int node = 0; node < region->GetNumberOfNodes(); ++node)
+  {
+    std::string error;
+    if (!SelectedTriangles(input, region->GetNode(node), T, selected, error))
+    {
+      vtkErrorMacro("RegionOfInterest node " << node << ": " << error);
+      return false;
+    }
+    for (Eigen::Index f = 0; f < m; ++f)
+    {
+      problem.region[f] = problem.region[f] || selected[f];
+    }
+  }
+  if (std::find(problem.region.begin(), problem.region.end(), 1) == problem.region.end())
+  {
+    vtkErrorMacro("RegionOfInterest selects no triangles of the input ("
+                  << region->GetNumberOfNodes()
+                  << " nodes): select the cells to deform, or disconnect it to deform the whole mesh.");
+    return false;
+  }
+  return true;
+}
+
+void vtkMaterialDeform::FollowFreeComponents(mdcore::DeformProblem& problem)
+{
+  // Components without an anchor leave the solve; Deform carries them afterwards.
+  mdcore::IdSample followed, stranded;
+  this->Internal->follow = SplitFreeComponents(problem, this->Internal->tris, followed, stranded);
+  if (!followed.empty())
+  {
+    const bool one = followed.count == 1;
+    this->Warn(mdcore::cat(followed.count,
+      one ? " connected component" : " connected components",
+      " without an anchor (the first cell of each: ",
+      followed.ids(),
+      one ? ") follows the anchored surface nearest to it" : ") follow the anchored surface nearest to them",
+      " (FreeComponents = Follow)."));
+  }
+  if (!stranded.empty())
+  {
+    this->Warn(mdcore::cat(stranded.count,
+      " connected components without an anchor (the first cell of each: ",
+      stranded.ids(),
+      ") keep their rest positions: no anchored face has a positive area to follow."));
+  }
+}
+
+bool vtkMaterialDeform::ReadPins(mdcore::DeformProblem& problem)
+{
+  const int k = problem.numAnchors;
   problem.pinned.assign(k, 0);
   if (this->DragAnchor >= k || this->DragAnchor < -1)
   {
@@ -603,8 +635,14 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     }
     problem.pinned[a] = 1;
   }
+  return true;
+}
 
-  // ---- stiffness (docs/method.md, Stiffness rules)
+bool vtkMaterialDeform::ReadStiffness(vtkPolyData* input, mdcore::DeformProblem& problem)
+{
+  // docs/method.md, Stiffness rules.
+  const Triangulation& T = this->Internal->tris;
+  const int numSolvedFaces = static_cast<int>(T.faces.rows());
   vtkDataArray* shearArray = nullptr;
   vtkDataArray* bendingArray = nullptr;
   int shearAssociation = 0, bendingAssociation = 0;
@@ -645,19 +683,13 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     vtkErrorMacro(<< error);
     return false;
   }
-  if (!this->CompleteProblem(input, T, problem))
-  {
-    return false;
-  }
-  this->UpdateProgress(0.1);
-  if (this->CheckAbort())
-  {
-    return false;
-  }
+  return true;
+}
 
-  // ---- factor both systems
+bool vtkMaterialDeform::Factor(mdcore::DeformProblem problem)
+{
   vtkLogScopeF(TRACE, "blend weights and factorization");
-  mdcore::Report report = I.deformer.prepare(std::move(problem),
+  mdcore::Report report = this->Internal->deformer.prepare(std::move(problem),
     [this](double f)
     {
       this->UpdateProgress(0.1 + 0.8 * f);
@@ -675,237 +707,6 @@ bool vtkMaterialDeform::Prepare(vtkPolyData* input, vtkSelection* selection, vtk
     }
     return false;
   }
-  return true;
-}
-
-bool vtkMaterialDeform::Deform(vtkPolyData* input, vtkPolyData* output)
-{
-  Internals& I = *this->Internal;
-  const int k = I.numAnchors;
-  const std::vector<Eigen::Vector3d>& centroids = I.deformer.anchorCentroids();
-  this->AnchorCentroids->SetNumberOfTuples(static_cast<vtkIdType>(centroids.size()));
-  for (std::size_t a = 0; a < centroids.size(); ++a)
-  {
-    this->AnchorCentroids->SetTypedTuple(static_cast<vtkIdType>(a), centroids[a].data());
-  }
-  if (this->GetNumberOfAnchorRotations() > k || this->GetNumberOfAnchorScales() > k ||
-      this->GetNumberOfAnchorTranslations() > k)
-  {
-    this->Warn(mdcore::cat("More transforms than anchors (",
-      this->GetNumberOfAnchorRotations(),
-      " rotations, ",
-      this->GetNumberOfAnchorScales(),
-      " scales, ",
-      this->GetNumberOfAnchorTranslations(),
-      " translations for ",
-      k,
-      " anchors): the extra entries are ignored."));
-  }
-  std::vector<mdcore::AnchorTransform> transforms(k);
-  for (int a = 0; a < k; ++a)
-  {
-    if (a < this->GetNumberOfAnchorRotations())
-    {
-      const double* r = &this->Rotations[4 * a];
-      transforms[a].axis = Eigen::Vector3d(r[0], r[1], r[2]);
-      transforms[a].angleDegrees = r[3];
-    }
-    if (a < this->GetNumberOfAnchorScales())
-    {
-      transforms[a].scale = this->Scales[a];
-    }
-    if (a < this->GetNumberOfAnchorTranslations())
-    {
-      transforms[a].translation = Eigen::Map<const Eigen::Vector3d>(&this->Translations[3 * a]);
-    }
-  }
-  if (this->ActiveAnchor >= k)
-  {
-    vtkErrorMacro("ActiveAnchor " << this->ActiveAnchor << " does not exist (there are " << k << " anchors, 0 to "
-                                  << k - 1 << ").");
-    return false;
-  }
-  if (this->ActiveAnchor >= 0)
-  {
-    // The box's orientation: R = Rz Rx Ry (vtkTransform RotateZ, RotateX, RotateY).
-    const double* e = this->ActiveAnchorRotation;
-    const double* sc = this->ActiveAnchorScale;
-    if (!(std::isfinite(e[0]) && std::isfinite(e[1]) && std::isfinite(e[2])) ||
-        !(sc[0] > 0 && sc[1] > 0 && sc[2] > 0 && std::isfinite(sc[0] * sc[1] * sc[2])))
-    {
-      vtkErrorMacro("ActiveAnchorRotation must be finite and ActiveAnchorScale > 0 (rotation "
-                    << e[0] << " " << e[1] << " " << e[2] << ", scale " << sc[0] << " " << sc[1] << " " << sc[2]
-                    << ").");
-      return false;
-    }
-    const mdcore::AxisAngleDegrees R = mdcore::axis_angle_from_euler_zxy_degrees(Eigen::Map<const Eigen::Vector3d>(e));
-    mdcore::AnchorTransform& t = transforms[this->ActiveAnchor];
-    t.axis = R.axis;
-    t.angleDegrees = R.angleDegrees;
-    t.scale = std::cbrt(sc[0] * sc[1] * sc[2]);
-    t.translation = Eigen::Map<const Eigen::Vector3d>(this->ActiveAnchorPosition);
-  }
-  this->EffectiveRotations.clear();
-  this->EffectiveScales.clear();
-  for (const mdcore::AnchorTransform& t : transforms)
-  {
-    this->EffectiveRotations.insert(
-      this->EffectiveRotations.end(), { t.axis[0], t.axis[1], t.axis[2], t.angleDegrees });
-    this->EffectiveScales.push_back(t.scale);
-  }
-  mdcore::Points deformed;
-  double axes[9];
-  if (!this->ComputeAxes(this->Internal->deformer.problem(), axes))
-  {
-    return false;
-  }
-  // The drag search on the prepared deformer (docs/method.md, Drag); false after an error.
-  const auto solveDrag = [&](const Eigen::Matrix3d& axes, mdcore::DragResult& result)
-  {
-    const int d = this->DragAnchor;
-    const Eigen::Vector3d centroid = I.deformer.anchorCentroids()[d];
-    std::copy_n(centroid.data(), 3, this->DragAnchorCentroid);
-    for (int c = 0; c < 4; ++c)
-    {
-      if (!(this->Functional[c] >= 0.0) || !std::isfinite(this->Functional[c]))
-      {
-        vtkErrorMacro("Functional: the weight of " << mdcore::drag_term_name(c) << " is " << this->Functional[c]
-                                                   << "; weights must be finite and >= 0.");
-        return false;
-      }
-    }
-    mdcore::DragOptions o;
-    o.dragAnchor = d;
-    o.target = Eigen::Map<const Eigen::Vector3d>(this->TargetPosition);
-    o.axisMode =
-      this->RotationAxisMode == AXIS_FIXED
-        ? mdcore::RotationAxisMode::Fixed
-        : (this->RotationAxisMode == AXIS_FREE ? mdcore::RotationAxisMode::Free : mdcore::RotationAxisMode::Auto);
-    o.fixedAxis = Eigen::Map<const Eigen::Vector3d>(this->RotationAxis);
-    o.functional = Eigen::Map<const Eigen::Vector4d>(this->Functional);
-    o.solver = this->AngleSolver == SOLVER_BRUTE_FORCE
-                 ? mdcore::AngleSolver::BruteForce
-                 : (this->AngleSolver == SOLVER_BINARY_SEARCH ? mdcore::AngleSolver::BinarySearch
-                                                              : mdcore::AngleSolver::Parabolic);
-    o.bruteForceSamples = this->BruteForceSamples;
-    o.angleMin = this->AngleRange[0];
-    o.angleMax = this->AngleRange[1];
-    o.coarseSamples = this->CoarseSamples;
-    const mdcore::Report report = I.drag.solve(I.deformer, transforms, o, result, axes);
-    for (const std::string& w : report.warnings)
-    {
-      this->Warn("Drag: " + w);
-    }
-    if (!report.ok)
-    {
-      vtkErrorMacro(<< "Drag (DragAnchor " << d << "): " << report.error);
-      return false;
-    }
-    return true;
-  };
-  const Eigen::Matrix3d frame = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(axes);
-  mdcore::DragResult drag;
-  if (this->DragAnchor >= 0)
-  {
-    if (!solveDrag(frame, drag))
-    {
-      return false;
-    }
-    deformed = std::move(drag.positions);
-    transforms[this->DragAnchor] = drag.transform;
-    const double toDegrees = 180.0 / vtkMath::Pi();
-    std::copy_n(std::begin({ drag.axis[0], drag.axis[1], drag.axis[2], drag.angle * toDegrees }),
-      4,
-      this->EffectiveRotations.begin() + 4 * this->DragAnchor);
-  }
-  else
-  {
-    mdcore::Report report = I.deformer.deform(transforms, deformed, frame);
-    if (!report.ok)
-    {
-      vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
-      return false;
-    }
-  }
-  carry_points(I.deformer.problem().rest, I.deformer.problem().faces, I.follow, deformed);
-  for (Eigen::Index v = 0; v < deformed.rows(); ++v)
-  {
-    if (!deformed.row(v).allFinite())
-    {
-      vtkErrorMacro("The solve produced a non-finite position at point "
-                    << I.tris.weld.firstPoint[v]
-                    << " (the transforms or coordinates overflow double precision); no output.");
-      return false;
-    }
-  }
-  this->UpdateProgress(0.95);
-
-  output->ShallowCopy(input);
-  vtkNew<vtkPoints> points;
-  points->SetDataType(this->OutputPointsPrecision == vtkAlgorithm::DEFAULT_PRECISION ? input->GetPoints()->GetDataType()
-                      : this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT
-                                                                                      : VTK_DOUBLE);
-  ScatterPositions(deformed, I.tris.weld, points);
-  output->SetPoints(points);
-
-  const vtkIdType numCells = input->GetNumberOfCells();
-  vtkNew<vtkIntArray> anchorId;
-  anchorId->SetName("AnchorId");
-  anchorId->SetNumberOfTuples(numCells);
-  anchorId->FillValue(-1);
-  const Eigen::VectorXi& anchorOfFace = I.deformer.problem().anchorOfFace;
-  for (size_t f = 0; f < I.tris.cellOfTriangle.size(); ++f)
-  {
-    anchorId->SetValue(I.tris.cellOfTriangle[f], anchorOfFace[static_cast<Eigen::Index>(f)]);
-  }
-  output->GetCellData()->AddArray(anchorId);
-  if (this->DragAnchor >= 0)
-  {
-    vtkNew<vtkDoubleArray> angle;
-    angle->SetName("DragAngle");
-    angle->InsertNextValue(drag.angle);
-    vtkNew<vtkDoubleArray> axis;
-    axis->SetName("DragAxis");
-    axis->SetNumberOfComponents(3);
-    axis->InsertNextTuple(drag.axis.data());
-    vtkNew<vtkIntArray> evaluations;
-    evaluations->SetName("DragEvaluations");
-    evaluations->InsertNextValue(drag.evaluations);
-    output->GetFieldData()->AddArray(angle);
-    output->GetFieldData()->AddArray(axis);
-    output->GetFieldData()->AddArray(evaluations);
-  }
-  if (this->OutputWeights)
-  {
-    vtkNew<vtkDoubleArray> weights;
-    weights->SetName("BlendWeights");
-    weights->SetNumberOfComponents(k);
-    weights->SetNumberOfTuples(numCells);
-    weights->Fill(0.0);
-    std::vector<int> count(numCells, 0);
-    const mdcore::Weights& W = I.deformer.weights();
-    for (size_t f = 0; f < I.tris.cellOfTriangle.size(); ++f)
-    {
-      const vtkIdType c = I.tris.cellOfTriangle[f];
-      ++count[c];
-      for (int a = 0; a < k; ++a)
-      {
-        weights->SetComponent(c, a, weights->GetComponent(c, a) + W(static_cast<Eigen::Index>(f), a));
-      }
-    }
-    for (vtkIdType c = 0; c < numCells; ++c)
-    {
-      if (count[c] > 1)
-      {
-        for (int a = 0; a < k; ++a)
-        {
-          weights->SetComponent(c, a, weights->GetComponent(c, a) / count[c]);
-        }
-      }
-    }
-    output->GetCellData()->AddArray(weights);
-  }
-  this->UpdateProgress(1.0);
   return true;
 }
 

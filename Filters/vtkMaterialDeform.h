@@ -60,6 +60,7 @@ class DeformState;
 namespace mdcore
 {
 struct DeformProblem;
+struct DragOptions;
 }
 namespace vtkMaterialDeformDetail
 {
@@ -404,6 +405,29 @@ protected:
   vtkMultiProcessController* Controller = nullptr;
 
 private:
+  // Prepare's steps, in order; each returns false after a vtkErrorMacro.
+  bool TriangulateInput(vtkPolyData* input);
+  void InitializeProblem(vtkPolyData* input, mdcore::DeformProblem& problem);
+  bool ReadAnchors(vtkPolyData* input, vtkSelection* selection, mdcore::DeformProblem& problem);
+  bool AnchorsFromSelection(vtkPolyData* input, vtkSelection* selection, mdcore::DeformProblem& problem);
+  bool AnchorsFromArray(vtkPolyData* input, mdcore::DeformProblem& problem);
+  bool ReadRegion(vtkPolyData* input, vtkSelection* region, mdcore::DeformProblem& problem);
+  void FollowFreeComponents(mdcore::DeformProblem& problem);
+  bool ReadPins(mdcore::DeformProblem& problem);
+  bool ReadStiffness(vtkPolyData* input, mdcore::DeformProblem& problem);
+  bool Factor(mdcore::DeformProblem problem);
+
+  // Deform's steps, in order, on one execution's state.
+  struct Execution;
+  void PublishAnchorCentroids();
+  bool ResolveTransforms(Execution& run);
+  bool MakeDragOptions(mdcore::DragOptions& options);
+  bool SolveDrag(Execution& run);
+  bool SolvePositions(Execution& run);
+  bool CheckPositions(Execution& run);
+  void WriteOutput(vtkPolyData* input, const Execution& run, vtkPolyData* output);
+  vtkSmartPointer<vtkDoubleArray> BlendWeightsArray(vtkIdType numCells);
+
   struct Internals;
   std::unique_ptr<Internals> Internal;
   std::unique_ptr<vtkMaterialDeformParallel::DeformState> Parallel; // MPI: the global mesh (rank 0)

@@ -6,7 +6,6 @@
 #include "vtkDataArray.h"
 #include "vtkExtractSelection.h"
 #include "vtkIdList.h"
-#include "vtkMergePoints.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
@@ -20,9 +19,12 @@
 #include "vtkStaticCellLocator.h"
 #include "vtkStaticPointLocator.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkAOSDataArrayTemplate.h"
 #include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 
 #include "DualGraph.h"
+#include "IdenticalPoints.h"
 #include "Stiffness.h"
 #include "UnionFind.h"
 
@@ -63,7 +65,6 @@ Triangulation Triangulate(vtkPolyData* input)
     {
       copy(polys->GetConnectivityArray32()->GetPointer(0));
     }
-    WeldPoints(input, false, 0.0, t);
     return t;
   }
   std::vector<int> tri;
@@ -133,95 +134,111 @@ Triangulation Triangulate(vtkPolyData* input)
     }
   }
   t.faces = Eigen::Map<const mdcore::Faces>(tri.data(), static_cast<Eigen::Index>(tri.size() / 3), 3);
-  WeldPoints(input, false, 0.0, t);
   return t;
 }
 
-void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris)
+namespace
 {
-  Welding& weld = tris.weld;
-  tris.numCollapsed = 0;
-  tris.firstCollapsedCell = -1;
-  const vtkIdType n = input->GetNumberOfPoints();
-  weld.vertexOfPoint.resize(static_cast<size_t>(n));
-  weld.firstPoint.clear();
-  weld.identity = true;
-  // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
-  // coordinate, all points in one place) is not welded, so the core's message names it.
-  const double diagonal = n > 0 ? input->GetLength() : 0.0;
-  bool weldable = merge && n > 0 && std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50 &&
-                  (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
-  vtkDataArray* coordinates = n > 0 ? input->GetPoints()->GetData() : nullptr;
-  for (vtkIdType p = 0; weldable && p < n; ++p)
+/// The points' coordinates as a contiguous float or double array (a double copy for other
+/// types and layouts), for the exact pass.
+vtkSmartPointer<vtkDataArray> RealCoordinates(vtkPoints* points)
+{
+  vtkDataArray* data = points->GetData();
+  if (vtkAOSDataArrayTemplate<double>::FastDownCast(data) || vtkAOSDataArrayTemplate<float>::FastDownCast(data))
   {
-    for (int c = 0; c < 3; ++c)
+    return data;
+  }
+  auto copy = vtkSmartPointer<vtkDoubleArray>::New();
+  copy->DeepCopy(data);
+  return copy;
+}
+
+/// Calls f(pointer to the first coordinate) with the array's float or double values.
+template<typename Function>
+void WithRealPointer(vtkDataArray* coordinates, Function&& f)
+{
+  if (auto* d = vtkAOSDataArrayTemplate<double>::FastDownCast(coordinates))
+  {
+    f(d->GetPointer(0));
+  }
+  else
+  {
+    f(vtkAOSDataArrayTemplate<float>::FastDownCast(coordinates)->GetPointer(0));
+  }
+}
+
+bool AllFinite(vtkDataArray* coordinates)
+{
+  bool finite = true;
+  WithRealPointer(coordinates,
+    [&](const auto* x)
     {
-      weldable = weldable && std::isfinite(coordinates->GetComponent(p, c)); // bounds skip NaN
-    }
-  }
-  if (!weldable)
-  {
-    std::iota(weld.vertexOfPoint.begin(), weld.vertexOfPoint.end(), 0);
-    weld.firstPoint.resize(static_cast<size_t>(n));
-    std::iota(weld.firstPoint.begin(), weld.firstPoint.end(), vtkIdType(0));
-    return;
-  }
-  // Two VTK locators. vtkMergePoints joins exactly coincident points (most of a soup or a
-  // textured OBJ: one hash insertion per point); vtkStaticPointLocator::MergePoints (the
-  // approach of vtkStaticCleanPolyData) then joins the distinct points within the tolerance.
-  // Both keep the order of first occurrence, so a group's lowest-numbered point leads it.
-  // Much faster than the tolerance search over every point (the bench's torus soup rows).
-  double bounds[6];
-  input->GetPoints()->GetBounds(bounds);
-  vtkNew<vtkPoints> distinct;
-  distinct->SetDataType(input->GetPoints()->GetDataType());
-  vtkNew<vtkMergePoints> exact;
-  exact->InitPointInsertion(distinct, bounds, n);
-  std::vector<vtkIdType> distinctOfPoint(static_cast<size_t>(n));
-  for (vtkIdType p = 0; p < n; ++p)
-  {
-    double x[3];
-    coordinates->GetTuple(p, x);
-    exact->InsertUniquePoint(x, distinctOfPoint[p]);
-  }
-  const vtkIdType numDistinct = distinct->GetNumberOfPoints();
-  std::vector<vtkIdType> leader(static_cast<size_t>(numDistinct));
+      const vtkIdType values = 3 * coordinates->GetNumberOfTuples();
+      for (vtkIdType i = 0; i < values; ++i)
+      {
+        finite &= std::isfinite(x[i]);
+      }
+    });
+  return finite;
+}
+
+/// The tolerance pass: vtkStaticPointLocator::MergePoints (the approach of
+/// vtkStaticCleanPolyData) over one point of every group of identical points. Returns the
+/// vertex of every group, vertices numbered in the order of their first points, and fills
+/// `firstPoint` (#vertices).
+std::vector<int> MergeNearbyGroups(vtkPoints* points,
+  const std::vector<long long>& firstOfGroup,
+  double distance,
+  std::vector<vtkIdType>& firstPoint)
+{
+  const vtkIdType numGroups = static_cast<vtkIdType>(firstOfGroup.size());
+  std::vector<vtkIdType> leader(static_cast<size_t>(numGroups));
   std::iota(leader.begin(), leader.end(), vtkIdType(0));
-  if (tolerance > 0.0 && numDistinct > 1)
+  if (distance > 0.0 && numGroups > 1)
   {
+    vtkNew<vtkIdList> ids;
+    ids->SetNumberOfIds(numGroups);
+    std::copy(firstOfGroup.begin(), firstOfGroup.end(), ids->GetPointer(0));
+    vtkNew<vtkPoints> representatives;
+    representatives->SetDataType(points->GetDataType());
+    representatives->SetNumberOfPoints(numGroups);
+    points->GetData()->GetTuples(ids, representatives->GetData());
     vtkNew<vtkPolyData> cloud;
-    cloud->SetPoints(distinct);
+    cloud->SetPoints(representatives);
     vtkNew<vtkStaticPointLocator> locator;
     locator->SetDataSet(cloud);
     locator->BuildLocator();
-    locator->MergePoints(tolerance * diagonal, leader.data());
+    locator->MergePoints(distance, leader.data());
   }
-  std::vector<int> vertexOfLeader(static_cast<size_t>(numDistinct), -1);
-  for (vtkIdType p = 0; p < n; ++p)
+  std::vector<int> vertexOfGroup(static_cast<size_t>(numGroups), -1);
+  firstPoint.clear();
+  for (vtkIdType g = 0; g < numGroups; ++g)
   {
-    vtkIdType first = leader[distinctOfPoint[p]];
-    while (leader[first] != first)
+    vtkIdType root = g;
+    while (leader[root] != root)
     {
-      first = leader[first];
+      root = leader[root];
     }
-    if (vertexOfLeader[first] < 0)
+    if (vertexOfGroup[root] < 0)
     {
-      vertexOfLeader[first] = weld.NumberOfVertices();
-      weld.firstPoint.push_back(p);
+      vertexOfGroup[root] = static_cast<int>(firstPoint.size());
+      firstPoint.push_back(firstOfGroup[g]);
     }
-    weld.vertexOfPoint[p] = vertexOfLeader[first];
+    vertexOfGroup[g] = vertexOfGroup[root];
   }
-  weld.identity = weld.NumberOfVertices() == n;
-  if (weld.identity)
-  {
-    return;
-  }
-  // Triangles in vertex ids; those with two corners in one vertex have no area or adjacency.
+  return vertexOfGroup;
+}
+
+/// The triangles in vertex ids; those with two corners in one vertex (no area, no
+/// adjacency) are dropped and counted.
+void RewriteTriangles(Triangulation& tris)
+{
+  const std::vector<int>& vertexOfPoint = tris.weld.vertexOfPoint;
   Eigen::Index kept = 0;
   for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
   {
-    const int a = weld.vertexOfPoint[tris.faces(f, 0)], b = weld.vertexOfPoint[tris.faces(f, 1)],
-              c = weld.vertexOfPoint[tris.faces(f, 2)];
+    const int a = vertexOfPoint[tris.faces(f, 0)], b = vertexOfPoint[tris.faces(f, 1)],
+              c = vertexOfPoint[tris.faces(f, 2)];
     if (a == b || b == c || a == c)
     {
       if (tris.numCollapsed++ == 0)
@@ -236,162 +253,55 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   tris.faces.conservativeResize(kept, 3);
   tris.cellOfTriangle.resize(static_cast<size_t>(kept));
 }
+} // namespace
 
-std::vector<mdcore::Attachment> SplitFreeComponents(mdcore::DeformProblem& problem,
-  Triangulation& tris,
-  mdcore::IdSample& followed,
-  mdcore::IdSample& stranded)
+void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris)
 {
-  const mdcore::Points& rest = problem.rest;
-  const mdcore::Faces& faces = problem.faces;
-  const int n = static_cast<int>(rest.rows());
-  const int m = static_cast<int>(faces.rows());
-  const auto active = [&](int f) { return problem.region.empty() || problem.region[f] != 0; };
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  for (int f = 0; f < m; ++f)
+  Welding& weld = tris.weld;
+  tris.numCollapsed = 0;
+  tris.firstCollapsedCell = -1;
+  const vtkIdType n = input->GetNumberOfPoints();
+  // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
+  // coordinate, all points in one place) is not welded, so the core's message names it.
+  const double diagonal = n > 0 ? input->GetLength() : 0.0;
+  const bool weldable = merge && n > 0 && std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50 &&
+                        (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
+  vtkSmartPointer<vtkDataArray> coordinates = weldable ? RealCoordinates(input->GetPoints()) : nullptr;
+  if (!weldable || !AllFinite(coordinates)) // the bounds skip NaN
   {
-    const int r = mdcore::find_root(parent, faces(f, 0));
-    parent[mdcore::find_root(parent, faces(f, 1))] = r;
-    parent[mdcore::find_root(parent, faces(f, 2))] = r;
+    weld.vertexOfPoint.resize(static_cast<size_t>(n));
+    std::iota(weld.vertexOfPoint.begin(), weld.vertexOfPoint.end(), 0);
+    weld.firstPoint.resize(static_cast<size_t>(n));
+    std::iota(weld.firstPoint.begin(), weld.firstPoint.end(), vtkIdType(0));
+    weld.identity = true;
+    return;
   }
-  std::vector<int> rootOfFace(m);
-  std::vector<char> anchored(n, 0), keep(n, 0), used(n, 0);
-  for (int f = 0; f < m; ++f)
+  // Identical points first (most of a soup or a textured OBJ file), then VTK's locator joins
+  // the distinct positions within the tolerance: far cheaper than the tolerance search over
+  // every point (the bench's soup rows).
+  std::vector<int> groupOfPoint;
+  std::vector<long long> firstOfGroup;
+  WithRealPointer(
+    coordinates, [&](const auto* xyz) { mdcore::group_identical_points(xyz, n, groupOfPoint, firstOfGroup); });
+  const std::vector<int> vertexOfGroup =
+    MergeNearbyGroups(input->GetPoints(), firstOfGroup, tolerance * diagonal, weld.firstPoint);
+  if (weld.firstPoint.size() == firstOfGroup.size())
   {
-    const int r = rootOfFace[f] = mdcore::find_root(parent, faces(f, 0));
-    used[r] = 1;
-    anchored[r] |= (problem.anchorOfFace[f] >= 0 && active(f)) ? 1 : 0;
-    keep[r] |= (anchored[r] || !active(f)) ? 1 : 0;
+    weld.vertexOfPoint = std::move(groupOfPoint); // the groups are the vertices
   }
-  std::vector<int> freeRoots;
-  for (int r = 0; r < n; ++r)
+  else
   {
-    if (used[r] && !keep[r] && !anchored[r])
+    weld.vertexOfPoint.resize(static_cast<size_t>(n));
+    for (vtkIdType p = 0; p < n; ++p)
     {
-      freeRoots.push_back(r);
+      weld.vertexOfPoint[p] = vertexOfGroup[groupOfPoint[p]];
     }
   }
-  if (freeRoots.empty())
+  weld.identity = weld.NumberOfVertices() == n;
+  if (!weld.identity)
   {
-    return {};
+    RewriteTriangles(tris);
   }
-  // The anchored surface: faces of positive area in anchored components, for a static
-  // cell locator (vertex ids as point ids).
-  const std::vector<char> positive = mdcore::positive_area_faces(rest, faces);
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(n);
-  std::copy_n(rest.data(), rest.size(), vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0));
-  vtkNew<vtkCellArray> polys;
-  std::vector<int> faceOfSurfaceCell;
-  for (int f = 0; f < m; ++f)
-  {
-    if (anchored[rootOfFace[f]] && positive[f])
-    {
-      const vtkIdType ids[3] = { faces(f, 0), faces(f, 1), faces(f, 2) };
-      polys->InsertNextCell(3, ids);
-      faceOfSurfaceCell.push_back(f);
-    }
-  }
-  std::vector<long long> firstCell(n, -1);
-  for (int f = m - 1; f >= 0; --f)
-  {
-    firstCell[rootOfFace[f]] = tris.cellOfTriangle[f];
-  }
-  if (faceOfSurfaceCell.empty())
-  {
-    for (int r : freeRoots)
-    {
-      stranded.add(firstCell[r]);
-    }
-    return {};
-  }
-  vtkNew<vtkPolyData> surface;
-  surface->SetPoints(points);
-  surface->SetPolys(polys);
-  vtkNew<vtkStaticCellLocator> locator;
-  locator->SetDataSet(surface);
-  locator->BuildLocator();
-  // Per free component: its point closest to the surface (ties: the lowest vertex id).
-  std::vector<int> slot(n, -1);
-  for (size_t i = 0; i < freeRoots.size(); ++i)
-  {
-    slot[freeRoots[i]] = static_cast<int>(i);
-  }
-  std::vector<double> best(freeRoots.size(), INFINITY);
-  std::vector<int> bestVertex(freeRoots.size(), -1), bestFace(freeRoots.size(), -1);
-  std::vector<char> vertexUsed(n, 0);
-  for (int f = 0; f < m; ++f)
-  {
-    vertexUsed[faces(f, 0)] = vertexUsed[faces(f, 1)] = vertexUsed[faces(f, 2)] = 1;
-  }
-  std::vector<mdcore::Attachment> attachments(freeRoots.size());
-  for (int v = 0; v < n; ++v)
-  {
-    const int i = vertexUsed[v] ? slot[mdcore::find_root(parent, v)] : -1;
-    if (i < 0)
-    {
-      continue;
-    }
-    attachments[i].points.push_back(v);
-    double x[3] = { rest(v, 0), rest(v, 1), rest(v, 2) }, closest[3], distance2;
-    vtkIdType cell;
-    int subId;
-    locator->FindClosestPoint(x, closest, cell, subId, distance2);
-    if (cell >= 0 && distance2 < best[i])
-    {
-      best[i] = distance2;
-      bestVertex[i] = v;
-      bestFace[i] = faceOfSurfaceCell[cell];
-    }
-  }
-  // The reduced problem: the free components' faces go.
-  std::vector<int> newIndex(m, -1);
-  int kept = 0;
-  for (int f = 0; f < m; ++f)
-  {
-    if (slot[rootOfFace[f]] < 0)
-    {
-      newIndex[f] = kept++;
-    }
-  }
-  for (size_t i = 0; i < freeRoots.size(); ++i)
-  {
-    const int f = bestFace[i];
-    attachments[i].face = newIndex[f];
-    attachments[i].barycentric = mdcore::closest_point_barycentric(rest.row(bestVertex[i]).transpose(),
-      rest.row(faces(f, 0)).transpose(),
-      rest.row(faces(f, 1)).transpose(),
-      rest.row(faces(f, 2)).transpose());
-    followed.add(firstCell[freeRoots[i]]);
-  }
-  for (int f = 0; f < m; ++f)
-  {
-    const int g = newIndex[f];
-    if (g < 0)
-    {
-      continue;
-    }
-    tris.faces.row(g) = tris.faces.row(f);
-    tris.cellOfTriangle[g] = tris.cellOfTriangle[f];
-    problem.anchorOfFace[g] = problem.anchorOfFace[f];
-    if (!problem.region.empty())
-    {
-      problem.region[g] = problem.region[f];
-    }
-  }
-  tris.faces.conservativeResize(kept, 3);
-  tris.cellOfTriangle.resize(static_cast<size_t>(kept));
-  problem.anchorOfFace.conservativeResize(kept);
-  if (!problem.region.empty())
-  {
-    problem.region.resize(static_cast<size_t>(kept));
-  }
-  problem.faces = tris.faces;
-  problem.faceLabel.assign(tris.cellOfTriangle.begin(), tris.cellOfTriangle.end());
-  problem.duals = mdcore::dual_edges(problem.faces, n);
-  return attachments;
 }
 
 mdcore::Points VertexPositions(vtkPoints* points, const Welding& weld)

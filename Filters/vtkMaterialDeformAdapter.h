@@ -54,11 +54,12 @@ struct Triangulation
 };
 
 /// Triangulates the input's polygons and strips (fast path for all-triangle meshes), in
-/// input point ids (an identity welding).
+/// input point ids; WeldPoints then fills the welding.
 Triangulation Triangulate(vtkPolyData* input);
 
 /// Welds the input's points closer than tolerance x (bounding-box diagonal) into one vertex
-/// with vtkMergePoints and vtkStaticPointLocator (merge false: the identity), rewrites the
+/// (identical points by hashing, then vtkStaticPointLocator::MergePoints over one point of
+/// each group; merge false: the identity), rewrites the
 /// triangles (tris as Triangulate made it, in point ids) in vertex ids and drops those whose
 /// corners merged.
 void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris);

@@ -5,6 +5,7 @@ add_library(MaterialDeformCore STATIC
   DragSolver.cxx
   DualGraph.cxx
   Girth.cxx
+  IdenticalPoints.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
   Paint.cxx

@@ -8,6 +8,7 @@
 //
 //   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]
 
+#include "IdenticalPoints.h"
 #include "MaterialDeformer.h"
 #include "ObjReader.h"
 #include "Shapes.h"
@@ -16,6 +17,7 @@
 #include "vtkCellArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkMergePoints.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -276,6 +278,43 @@ bool make_soup_problem(const std::string& spec, Soup& soup, mdcore::DeformProble
   }
   bench_problem_from_mesh(mdcore::TriangleMesh{ std::move(rest), std::move(tris.faces) }, problem, dualMs);
   return true;
+}
+
+/// The "identical points" table: the weld's exact pass alone over the soup of "torus-soup:NV",
+/// cold in a fresh process, by VTK's vtkMergePoints (one InsertUniquePoint per point, as
+/// vtkCleanPolyData does) or by the hashed mdcore::group_identical_points the filters use.
+int run_identical_case(const std::string& spec, const std::string& method)
+{
+  const vtkSmartPointer<vtkPolyData> soup = make_soup(bench_torus(std::atoi(spec.c_str() + 11)));
+  vtkPoints* points = soup->GetPoints();
+  const vtkIdType n = points->GetNumberOfPoints();
+  long long groups = 0;
+  const auto t = Clock::now();
+  if (method == "identical-vtk")
+  {
+    double bounds[6];
+    points->GetBounds(bounds);
+    vtkNew<vtkPoints> distinct;
+    distinct->SetDataTypeToDouble();
+    vtkNew<vtkMergePoints> locator;
+    locator->InitPointInsertion(distinct, bounds, n);
+    std::vector<vtkIdType> groupOfPoint(static_cast<size_t>(n));
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      locator->InsertUniquePoint(points->GetPoint(p), groupOfPoint[p]);
+    }
+    groups = distinct->GetNumberOfPoints();
+  }
+  else
+  {
+    std::vector<int> groupOfPoint;
+    std::vector<long long> firstPoint;
+    const double* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
+    mdcore::group_identical_points(xyz, n, groupOfPoint, firstPoint);
+    groups = static_cast<long long>(firstPoint.size());
+  }
+  std::cout << "ms=" << ms_since(t) << " points=" << n << " groups=" << groups << "\n";
+  return 0;
 }
 
 /// The deformed positions of an indexed row, for its soup row to compare with: #rows, then
@@ -782,6 +821,10 @@ int main(int argc, char** argv)
     {
       return run_aniso_case(argv[2], updates);
     }
+    if (std::strncmp(argv[3], "identical-", 10) == 0)
+    {
+      return run_identical_case(argv[2], argv[3]);
+    }
     if (std::strcmp(argv[3], "region") == 0)
     {
       return run_region_case(argv[2], 5.0, updates);
@@ -1017,6 +1060,45 @@ int main(int argc, char** argv)
       g.soup.get("collapsed").c_str(),
       diff,
       verdict.c_str());
+    std::cout << line << std::endl;
+  }
+
+  // The exact pass alone: why the weld hashes identical points itself instead of vtkMergePoints.
+  std::cout << "\nIdentical points: the weld's exact pass over each torus soup, cold, one process per cell: VTK's "
+               "vtkMergePoints\n(InsertUniquePoint per point) against mdcore::group_identical_points (the filters' "
+               "weld); same groups\n\n";
+  std::snprintf(header,
+    sizeof header,
+    "%-16s %9s %9s %12s %12s %8s  %s",
+    "mesh",
+    "points",
+    "groups",
+    "vtkMerge ms",
+    "hashed ms",
+    "speedup",
+    "check");
+  std::cout << header << "\n" << std::string(std::strlen(header), '-') << "\n";
+  for (const Case& c : cases)
+  {
+    if (c.soupSpec.empty() || (maxFaces >= 0 && c.faces > maxFaces))
+    {
+      continue;
+    }
+    const Row v = run_child(argv[0], c.soupSpec, "identical-vtk", 1);
+    const Row h = run_child(argv[0], c.soupSpec, "identical-hashed", 1);
+    const bool same = !v.kv.count("error") && !h.kv.count("error") && v.get("groups") == h.get("groups");
+    failures += same ? 0 : 1;
+    char line[512];
+    std::snprintf(line,
+      sizeof line,
+      "%-16s %9s %9s %12s %12s %7.1fx  %s",
+      c.name.c_str(),
+      v.get("points").c_str(),
+      h.get("groups").c_str(),
+      fixed(v.get("ms"), 1).c_str(),
+      fixed(h.get("ms"), 1).c_str(),
+      std::atof(v.get("ms").c_str()) / std::atof(h.get("ms").c_str()),
+      same ? "ok" : "FAILED: group counts differ");
     std::cout << line << std::endl;
   }
 

@@ -6,6 +6,7 @@ add_executable(CoreTests
   TestDualGraph.cxx
   TestErrors.cxx
   TestFuzzRegressions.cxx
+  TestIdenticalPoints.cxx
   TestLearnStiffness.cxx
   TestMaterialDeformer.cxx
   TestPaintDistance.cxx

@@ -1,0 +1,124 @@
+#include "IdenticalPoints.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace mdcore
+{
+namespace
+{
+/// The bits of a coordinate, with -0 read as +0 so that equal values hash alike.
+template<typename Scalar>
+std::uint64_t coordinate_bits(Scalar value)
+{
+  const double v = value == 0 ? 0.0 : static_cast<double>(value);
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
+/// The 64-bit finalizer of MurmurHash3: every input bit reaches every output bit.
+std::uint64_t mix(std::uint64_t h)
+{
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ULL;
+  h ^= h >> 33;
+  return h;
+}
+
+template<typename Scalar>
+std::uint64_t point_hash(const Scalar* x)
+{
+  return mix(coordinate_bits(x[0]) ^ mix(coordinate_bits(x[1]) ^ mix(coordinate_bits(x[2]))));
+}
+
+template<typename Scalar>
+bool same_point(const Scalar* a, const Scalar* b)
+{
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+/// Linear-probing table of group ids (-1: empty slot) over the groups' first points; its
+/// size is a power of two kept at least twice the number of groups.
+template<typename Scalar>
+class GroupTable
+{
+public:
+  GroupTable(const Scalar* xyz, long long expectedGroups)
+    : Xyz(xyz)
+  {
+    std::size_t size = 16;
+    while (size < 2 * static_cast<std::size_t>(expectedGroups))
+    {
+      size *= 2;
+    }
+    this->Slots.assign(size, -1);
+  }
+
+  /// The group of point p: an existing group at the same position, or a new one.
+  int insert(long long p, std::vector<long long>& firstPoint)
+  {
+    const Scalar* x = this->Xyz + 3 * p;
+    const std::size_t mask = this->Slots.size() - 1;
+    for (std::size_t slot = point_hash(x) & mask;; slot = (slot + 1) & mask)
+    {
+      const int group = this->Slots[slot];
+      if (group < 0)
+      {
+        this->Slots[slot] = static_cast<int>(firstPoint.size());
+        firstPoint.push_back(p);
+        if (2 * firstPoint.size() > this->Slots.size())
+        {
+          this->grow(firstPoint);
+        }
+        return static_cast<int>(firstPoint.size()) - 1;
+      }
+      if (same_point(this->Xyz + 3 * firstPoint[group], x))
+      {
+        return group;
+      }
+    }
+  }
+
+private:
+  void grow(const std::vector<long long>& firstPoint)
+  {
+    this->Slots.assign(2 * this->Slots.size(), -1);
+    const std::size_t mask = this->Slots.size() - 1;
+    for (std::size_t group = 0; group < firstPoint.size(); ++group)
+    {
+      std::size_t slot = point_hash(this->Xyz + 3 * firstPoint[group]) & mask;
+      while (this->Slots[slot] >= 0)
+      {
+        slot = (slot + 1) & mask;
+      }
+      this->Slots[slot] = static_cast<int>(group);
+    }
+  }
+
+  const Scalar* Xyz;
+  std::vector<int> Slots;
+};
+} // namespace
+
+template<typename Scalar>
+void group_identical_points(const Scalar* xyz,
+  long long n,
+  std::vector<int>& groupOfPoint,
+  std::vector<long long>& firstPoint)
+{
+  groupOfPoint.resize(static_cast<std::size_t>(n));
+  firstPoint.clear();
+  // Sized for a few points per position (soups, textured OBJ files); it doubles as needed.
+  GroupTable<Scalar> table(xyz, std::max(n / 4, 1LL));
+  for (long long p = 0; p < n; ++p)
+  {
+    groupOfPoint[static_cast<std::size_t>(p)] = table.insert(p, firstPoint);
+  }
+}
+
+template void group_identical_points<float>(const float*, long long, std::vector<int>&, std::vector<long long>&);
+template void group_identical_points<double>(const double*, long long, std::vector<int>&, std::vector<long long>&);
+} // namespace mdcore
