@@ -479,17 +479,11 @@ bool GetStiffnessArray(vtkAlgorithm* self,
                                  ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
                                  : static_cast<vtkDataSetAttributes*>(input->GetCellData());
   array = data->GetArray(name);
+  const std::string subject = mdcore::cat(what, " array '", name, "' (", AssociationName(association), ")");
   if (!array)
   {
     vtkAbstractArray* other = data->GetAbstractArray(name);
-    error = other ? mdcore::cat(what,
-                      " array '",
-                      name,
-                      "' (",
-                      AssociationName(association),
-                      ") is not numeric (",
-                      other->GetClassName(),
-                      "): stiffness needs numbers")
+    error = other ? mdcore::cat(subject, " is not numeric (", other->GetClassName(), "): stiffness needs numbers")
                   : mdcore::cat(what, " array '", name, "' is not in the input's ", AssociationName(association));
     array = nullptr;
     return false;
@@ -498,12 +492,8 @@ bool GetStiffnessArray(vtkAlgorithm* self,
     association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
   if (array->GetNumberOfTuples() != expected)
   {
-    error = mdcore::cat(what,
-      " array '",
-      name,
-      "' (",
-      AssociationName(association),
-      ") has ",
+    error = mdcore::cat(subject,
+      " has ",
       array->GetNumberOfTuples(),
       " tuples; the input has ",
       expected,
@@ -521,12 +511,8 @@ bool GetStiffnessArray(vtkAlgorithm* self,
                                                       : nc == 1;
   if (!valid)
   {
-    error = mdcore::cat(what,
-      " array '",
-      name,
-      "' (",
-      AssociationName(association),
-      ") has ",
+    error = mdcore::cat(subject,
+      " has ",
       nc,
       " components; expected ",
       kind == StiffnessKind::PerAxis              ? "3 (one per axis)"
