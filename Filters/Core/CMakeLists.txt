@@ -3,6 +3,7 @@ add_library(MaterialDeformCore STATIC
   Attachment.cxx
   BlendWeights.cxx
   DragSolver.cxx
+  DragSolverSteps.cxx
   DualGraph.cxx
   Girth.cxx
   LearnStiffness.cxx

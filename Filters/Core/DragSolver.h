@@ -147,8 +147,6 @@ private:
   std::vector<Eigen::Vector3d> Normal; ///< per Face entry, unnormalised
   std::vector<AnchorTransform> Work;
   Points Current, Best;
-  Eigen::VectorXd Residual, TrialResidual;
-  Eigen::Matrix<double, Eigen::Dynamic, 3> Jacobian;
 };
 
 /// One-shot drag with a temporary DragSolver (no cache across calls).

@@ -1,7 +1,9 @@
 // Drag (positional constraint) solver, docs/method.md, Drag: the paper's Fig. 5/6 bends, the
 // Fig. 7 functional comparison, the Fig. 9 solver agreement, the functionals' definitions,
-// the axis rule, caching (no refactorization), determinism and validation.
+// the axis rule, caching (no refactorization), determinism and validation; then the solver's
+// steps one by one (DragSolverSteps.h) on cases with known answers.
 #include "DragSolver.h"
+#include "DragSolverSteps.h"
 #include "LearnStiffness.h"
 #include "TestHelpers.h"
 
@@ -628,4 +630,318 @@ TEST(DragSolver, RegionOfInterestAndDegenerateFaces)
     EXPECT_TRUE(std::isfinite(a.result.energy)) << drag_term_name(t);
     EXPECT_TRUE(a.result.positions.allFinite()) << drag_term_name(t);
   }
+}
+
+// ---- The steps of DragSolver::solve, each against its contract.
+
+// Validation runs before anything is evaluated and names the culprit; the drag anchor's own
+// rotation and translation are not checked (they are the unknowns).
+TEST(DragSolverSteps, ValidationNamesTheCulprit)
+{
+  using drag_steps::validate_drag;
+  Bar bar;
+  const std::vector<AnchorTransform> T(2);
+  const DragOptions good = options_for(bar.arc(20), DragArea);
+  EXPECT_EQ(validate_drag(bar.deformer, T, good), "");
+  MaterialDeformer unprepared;
+  EXPECT_TRUE(contains(validate_drag(unprepared, T, good), "not prepared"));
+  const auto error = [&](const auto& change)
+  {
+    DragOptions o = good;
+    change(o);
+    return validate_drag(bar.deformer, T, o);
+  };
+  EXPECT_EQ(
+    error([](DragOptions& o) { o.dragAnchor = 5; }), "drag anchor 5 is out of range: there are 2 anchors (0 to 1)");
+  EXPECT_EQ(error([](DragOptions& o) { o.maxFreeEvaluations = -1; }), "free-rotation evaluation budget -1 < 0");
+  EXPECT_EQ(error([](DragOptions& o) { o.coarseSamples = 100001; }),
+    "coarse samples 100001 > 100000: too many (each sample is one solve); use at most 100000");
+  // The sample count of the solver not chosen is only checked against its lower bound.
+  EXPECT_EQ(error([](DragOptions& o) { o.bruteForceSamples = 100001; }), "");
+  EXPECT_TRUE(contains(error(
+                         [](DragOptions& o)
+                         {
+                           o.solver = AngleSolver::BruteForce;
+                           o.bruteForceSamples = 100001;
+                         }),
+    "brute-force samples 100001 > 100000"));
+  EXPECT_EQ(error([](DragOptions& o) { o.tolerance = -1.0; }), "angle tolerance -1 is not a finite number > 0");
+  EXPECT_EQ(error([](DragOptions& o) { o.functional[DragVolume] = -0.5; }),
+    "functional weight Volume is -0.5: weights must be finite numbers >= 0");
+  // The drag anchor's rotation is ignored, another anchor's is checked.
+  std::vector<AnchorTransform> turned(2);
+  turned[1].axis.setZero();
+  turned[1].angleDegrees = 30.0;
+  EXPECT_EQ(validate_drag(bar.deformer, turned, good), "");
+  std::swap(turned[0], turned[1]);
+  EXPECT_TRUE(contains(validate_drag(bar.deformer, turned, good), "anchor 0: "));
+}
+
+// The axis: the Auto rule on a drag out of the bar's plane, the normalized fixed axis, the
+// fixed axis with a warning for a collinear drag (none at the rest centroid), and an error
+// where the fixed axis is needed and zero.
+TEST(DragSolverSteps, RotationAxisChoice)
+{
+  using drag_steps::rotation_axis;
+  Bar bar;
+  const std::vector<AnchorTransform> T(2);
+  DragOptions o = options_for(bar.tip() + Eigen::Vector3d(0, 0, 2), DragArea);
+  o.fixedAxis = Eigen::Vector3d(0, 0, 5);
+  Eigen::Vector3d axis;
+  for (const RotationAxisMode mode : { RotationAxisMode::Auto, RotationAxisMode::Free })
+  {
+    o.axisMode = mode;
+    const Report r = rotation_axis(bar.deformer, T, o, axis);
+    EXPECT_TRUE(r.ok && r.warnings.empty());
+    EXPECT_LT((axis - Eigen::Vector3d(0, 1, 0)).norm(), 1e-12); // (-10,0,0) x (0,0,2)
+  }
+  o.axisMode = RotationAxisMode::Fixed;
+  EXPECT_TRUE(rotation_axis(bar.deformer, T, o, axis).ok);
+  EXPECT_EQ(axis, Eigen::Vector3d(0, 0, 1));
+
+  o.axisMode = RotationAxisMode::Auto;
+  o.fixedAxis = Eigen::Vector3d(3, 0, 4);
+  o.target = bar.tip() + Eigen::Vector3d(-3, 0, 0); // towards the pinned end: collinear
+  Report r = rotation_axis(bar.deformer, T, o, axis);
+  EXPECT_TRUE(r.ok);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_TRUE(contains(r.warnings[0], "collinear")) << r.warnings[0];
+  EXPECT_EQ(axis, Eigen::Vector3d(0.6, 0, 0.8));
+  o.target = bar.tip();
+  r = rotation_axis(bar.deformer, T, o, axis);
+  EXPECT_TRUE(r.ok && r.warnings.empty());
+  EXPECT_EQ(axis, Eigen::Vector3d(0.6, 0, 0.8));
+
+  o.fixedAxis.setZero();
+  r = rotation_axis(bar.deformer, T, o, axis);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(contains(r.error, "the drag is collinear")) << r.error;
+  o.axisMode = RotationAxisMode::Fixed;
+  o.fixedAxis = Eigen::Vector3d(0, std::numeric_limits<double>::quiet_NaN(), 1);
+  r = rotation_axis(bar.deformer, T, o, axis);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(contains(r.error, "fixed rotation axis (0, nan, 1) is zero or not finite")) << r.error;
+}
+
+// Lower energy wins; on equal energy the smaller |θ|, then the smaller θ.
+TEST(DragSolverSteps, TieRule)
+{
+  const auto better = [](double energyA, double angleA, double energyB, double angleB) {
+    return drag_steps::better({ angleA, energyA }, { angleB, energyB });
+  };
+  EXPECT_TRUE(better(2.0, 1.0, 3.0, 0.0));
+  EXPECT_FALSE(better(3.0, 0.0, 2.0, 1.0));
+  EXPECT_TRUE(better(2.0, 0.5, 2.0, -1.0));
+  EXPECT_FALSE(better(2.0, -1.0, 2.0, 0.5));
+  EXPECT_TRUE(better(2.0, -0.5, 2.0, 0.5));
+  EXPECT_FALSE(better(2.0, 0.5, 2.0, -0.5));
+  EXPECT_FALSE(better(2.0, 0.5, 2.0, 0.5));
+}
+
+// The record keeps the best sample by the tie rule and says when a new one is kept.
+TEST(DragSolverSteps, AngleRecordKeepsTheBest)
+{
+  int kept = 0;
+  drag_steps::AngleRecord record([](double x) { return std::abs(x); }, [&] { ++kept; });
+  EXPECT_EQ(record.best().angle, 0.0);
+  EXPECT_EQ(record.best().energy, INFINITY);
+  for (const double x : { 2.0, 3.0, -1.0, 1.0, -2.0 })
+  {
+    record(x);
+  }
+  EXPECT_EQ(record.evaluations(), 5);
+  EXPECT_EQ(kept, 2); // 2, then -1 (1 ties with it and is larger)
+  EXPECT_EQ(record.best().angle, -1.0);
+  EXPECT_EQ(record.best().energy, 1.0);
+}
+
+// Brute force: the samples are evenly spaced with both ends exact, and the best is kept.
+TEST(DragSolverSteps, BruteForceSearchSamplesTheRange)
+{
+  std::vector<double> seen;
+  drag_steps::AngleRecord record(
+    [&](double x)
+    {
+      seen.push_back(x);
+      return (x - 0.3) * (x - 0.3);
+    });
+  drag_steps::brute_force_search(record, -1.0, 1.0, 5);
+  EXPECT_EQ(seen, (std::vector<double>{ -1.0, -0.5, 0.0, 0.5, 1.0 }));
+  EXPECT_EQ(record.best().angle, 0.5);
+  seen.clear();
+  drag_steps::brute_force_search(record, -M_PI, 0.1, 7);
+  EXPECT_EQ(seen.front(), -M_PI);
+  EXPECT_EQ(seen.back(), 0.1);
+  EXPECT_EQ(record.best().angle, 0.1);
+}
+
+// The coarse grid's best sample and the bracket around it, one-sided at the range's ends.
+TEST(DragSolverSteps, CoarseGridBracketsTheBestSample)
+{
+  const auto grid_of = [](double minimum)
+  {
+    drag_steps::AngleRecord record([=](double x) { return (x - minimum) * (x - minimum); });
+    return drag_steps::coarse_grid(record, -3.0, 3.0, 13); // spacing 0.5
+  };
+  drag_steps::CoarseGrid grid = grid_of(1.1);
+  EXPECT_EQ(grid.angle[grid.best], 1.0);
+  EXPECT_EQ(grid.angle[grid.lower()], 0.5);
+  EXPECT_EQ(grid.angle[grid.upper()], 1.5);
+  EXPECT_EQ(grid.energy[grid.best], (1.0 - 1.1) * (1.0 - 1.1));
+  grid = grid_of(7.0);
+  EXPECT_EQ(grid.best, 12);
+  EXPECT_EQ(grid.lower(), 11);
+  EXPECT_EQ(grid.upper(), 12);
+  grid = grid_of(-7.0);
+  EXPECT_EQ(grid.best, 0);
+  EXPECT_EQ(grid.lower(), 0);
+  EXPECT_EQ(grid.upper(), 1);
+}
+
+// Bisection and Brent locate the minimum of unimodal functions to the tolerance; at the end of
+// the range they end there. Brent fits a parabola exactly: few evaluations beyond the grid.
+TEST(DragSolverSteps, LineSearchesFindKnownMinima)
+{
+  const std::vector<std::pair<std::function<double(double)>, double>> cases = {
+    { [](double x) { return (x - 0.7) * (x - 0.7) + 1.0; }, 0.7 },
+    { [](double x) { return std::cosh(x + 1.234); }, -1.234 },
+    { [](double x) { return std::abs(x - 2.25); }, 2.25 }, // a kink, no parabola fits
+    { [](double x) { return -x; }, M_PI },                 // at the end of the range
+  };
+  const double tolerance = 1e-6;
+  for (size_t c = 0; c < cases.size(); ++c)
+  {
+    for (const bool brent : { false, true })
+    {
+      drag_steps::AngleRecord record(cases[c].first);
+      const drag_steps::CoarseGrid grid = drag_steps::coarse_grid(record, -M_PI, M_PI, 13);
+      (brent ? drag_steps::brent_search : drag_steps::bisection_search)(record, grid, tolerance);
+      EXPECT_NEAR(record.best().angle, cases[c].second, tolerance) << "case " << c << (brent ? " Brent" : " bisection");
+      EXPECT_LT(record.evaluations(), 13 + 2 * 40) << "case " << c << (brent ? " Brent" : " bisection");
+      if (brent && c == 0)
+      {
+        EXPECT_LE(record.evaluations(), 13 + 4);
+      }
+    }
+  }
+}
+
+// BFGS: the updated model satisfies the secant condition H' s = y and stays symmetric positive
+// definite; without positive curvature the model is kept.
+TEST(DragSolverSteps, BfgsUpdateMeetsTheSecantCondition)
+{
+  Eigen::Matrix3d H;
+  H << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
+  const Eigen::Vector3d s(0.3, -0.2, 0.1), y(1.0, -0.4, 0.5);
+  ASSERT_GT(y.dot(s), 0.0);
+  const Eigen::Matrix3d updated = drag_steps::bfgs_update(H, s, y);
+  EXPECT_LT((updated * s - y).norm(), 1e-14);
+  EXPECT_LT((updated - updated.transpose()).norm(), 1e-14);
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(updated).info(), Eigen::Success);
+  EXPECT_EQ(drag_steps::bfgs_update(H, s, -y), H);
+  EXPECT_EQ(drag_steps::bfgs_update(H, s, Eigen::Vector3d::Zero()), H);
+}
+
+// The damped step: Newton's step without damping, shorter and towards −g with more.
+TEST(DragSolverSteps, DampedStepInterpolatesNewtonAndGradientDescent)
+{
+  Eigen::Matrix3d H;
+  H << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
+  const Eigen::Vector3d g(1.0, -2.0, 0.5);
+  EXPECT_LT((H * drag_steps::damped_step(H, g, 0.0) + g).norm(), 1e-13);
+  const Eigen::Vector3d heavy = drag_steps::damped_step(H, g, 1e8);
+  const Eigen::Vector3d descent = -(g.array() / H.diagonal().array()).matrix() / 1e8;
+  EXPECT_LT((heavy - descent).norm(), 1e-7 * descent.norm());
+  EXPECT_LT(drag_steps::damped_step(H, g, 1.0).norm(), drag_steps::damped_step(H, g, 0.0).norm());
+}
+
+namespace
+{
+// A convex quadratic as a sum of squares: residual A (x − minimum), energy its squared norm.
+struct Quadratic
+{
+  Eigen::Matrix<double, 5, 3> A;
+  Eigen::Vector3d minimum = Eigen::Vector3d(0.4, -0.3, 1.2);
+  int evaluations = 0;
+  Quadratic() { A << 2, 0, 1, 0, 1, 0, 1, 1, 3, -1, 0, 0.5, 0, 2, 1; }
+  double operator()(const Eigen::Vector3d& x, Eigen::VectorXd& residual)
+  {
+    ++this->evaluations;
+    residual = this->A * (x - this->minimum);
+    return residual.squaredNorm();
+  }
+  drag_steps::RotationSearch start(const Eigen::Vector3d& x)
+  {
+    Eigen::VectorXd residual;
+    const double energy = (*this)(x, residual);
+    return drag_steps::RotationSearch(x, energy, residual);
+  }
+};
+} // namespace
+
+// One descend() from a Gauss–Newton model decreases the energy in one evaluation and keeps the
+// point; from a model that points uphill it never accepts, and stops at the budget.
+TEST(DragSolverSteps, DescendAcceptsOnlyDecreases)
+{
+  Quadratic q;
+  const auto f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r) { return q(x, r); };
+  drag_steps::RotationSearch s = q.start(Eigen::Vector3d(1, 1, 1));
+  const double before = s.energy;
+  drag_steps::forward_jacobian(f, 1e-6, s);
+  EXPECT_LT((s.jacobian - q.A).norm(), 1e-8); // a linear residual: forward differences are exact up to rounding
+  s.gradient = s.jacobian.transpose() * s.residual;
+  s.hessian = s.jacobian.transpose() * s.jacobian;
+  int accepted = 0;
+  const int evaluations = s.evaluations;
+  EXPECT_TRUE(drag_steps::descend(
+    f, [&] { ++accepted; }, 100, 1e-9, s));
+  EXPECT_EQ(s.evaluations - evaluations, 1);
+  EXPECT_EQ(accepted, 1);
+  EXPECT_LT(s.energy, 1e-4 * before);
+  EXPECT_LT((s.x - q.minimum).norm(), 1e-2);
+
+  drag_steps::RotationSearch uphill = q.start(Eigen::Vector3d(1, 1, 1));
+  uphill.hessian = -Eigen::Matrix3d::Identity() * 1e-3;
+  uphill.gradient = q.A.transpose() * uphill.residual;
+  uphill.damping = 0.0;
+  const double start = uphill.energy;
+  EXPECT_FALSE(drag_steps::descend(
+    f, [&] { ++accepted; }, 5, 1e-9, uphill));
+  EXPECT_EQ(accepted, 1);
+  EXPECT_EQ(uphill.energy, start);
+  EXPECT_EQ(uphill.x, Eigen::Vector3d(1, 1, 1));
+  EXPECT_LE(uphill.evaluations, 5);
+}
+
+// The quasi-Newton search converges to the minimum of a convex quadratic, every accepted step
+// decreasing the energy, within its budget; a small budget stops it early, never worse.
+TEST(DragSolverSteps, QuasiNewtonSearchConvergesOnAConvexQuadratic)
+{
+  Quadratic q;
+  const auto f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r) { return q(x, r); };
+  drag_steps::RotationSearch s = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
+  std::vector<double> energies{ s.energy };
+  drag_steps::quasi_newton_search(
+    f, [&] { energies.push_back(s.energy); }, 80, 1e-3, s);
+  ASSERT_GE(energies.size(), 2u);
+  for (size_t i = 1; i < energies.size(); ++i)
+  {
+    EXPECT_LT(energies[i], energies[i - 1]);
+  }
+  EXPECT_LT((s.x - q.minimum).norm(), 1e-6);
+  EXPECT_LT(s.energy, 1e-12);
+  EXPECT_LE(s.evaluations, 80);
+  EXPECT_EQ(s.evaluations, q.evaluations - 1); // the start was evaluated outside
+
+  drag_steps::RotationSearch brief = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
+  const double start = brief.energy;
+  drag_steps::quasi_newton_search(
+    f, [] {}, 4, 1e-3, brief);
+  EXPECT_LE(brief.evaluations, 4);
+  EXPECT_LT(brief.energy, start);
+  drag_steps::RotationSearch none = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
+  drag_steps::quasi_newton_search(
+    f, [] {}, 3, 1e-3, none);
+  EXPECT_EQ(none.evaluations, 0);
+  EXPECT_EQ(none.energy, start);
 }
