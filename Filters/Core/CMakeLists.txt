@@ -9,7 +9,9 @@ add_library(MaterialDeformCore STATIC
   LearnStiffness.cxx
   MaterialDeformer.cxx
   Paint.cxx
+  PositionSystem.cxx
   PrincipalAxes.cxx
+  ProblemValidation.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx

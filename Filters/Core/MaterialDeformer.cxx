@@ -1,9 +1,7 @@
 #include "MaterialDeformer.h"
 #include "Messages.h"
-#include "UnionFind.h"
+#include "ProblemValidation.h"
 
-#include "SparseAssembly.h"
-#include "Stiffness.h"
 #include "SupernodalKernels.h"
 
 #include <Eigen/Dense>
@@ -13,130 +11,20 @@
 #include <chrono>
 #include <cmath>
 #include <future>
-#include <numeric>
-#include <sstream>
 #include <thread>
 
 namespace mdcore
 {
-namespace
-{
-
-// Step 2's normal matrix: per energy face, K = psi B B^T with B the hat-function gradients
-// of its points (rows of E+ and minus their sum). Returns the free-by-free lower triangle;
-// LFixed (if given) gets the free-by-fixed block, gradient (if given) the psi-scaled rows g1,
-// g2 of E+ as six planes of #energy faces (g1x, g1y, g1z, g2x, g2y, g2z).
-SparseMatrix assemble_normal_matrix(const DeformProblem& P,
-  const std::vector<int>& energyFace,
-  const std::vector<int>& unknown,
-  int numFree,
-  const std::vector<int>& fixedColumn,
-  SparseMatrix* LFixed,
-  std::vector<double>* gradient)
-{
-  const size_t numEnergy = energyFace.size();
-  if (gradient)
-  {
-    gradient->resize(6 * numEnergy);
-  }
-  // Positions do not change when psi is scaled (both sides of the normal equations scale);
-  // dividing by the largest value keeps the sums finite for stiffness near the largest double.
-  double largestShear = 0.0;
-  for (const int f : energyFace)
-  {
-    largestShear = std::max(largestShear, P.shear[f]);
-  }
-  const double shearUnit = largestShear > 0.0 ? largestShear : 1.0;
-  const auto pairs = [&](const auto& emit)
-  {
-    for (const int f : energyFace)
-    {
-      const int u[3] = { unknown[P.faces(f, 0)], unknown[P.faces(f, 1)], unknown[P.faces(f, 2)] };
-      for (int r = 0; r < 3; ++r)
-      {
-        for (int s = 0; s < 3; ++s)
-        {
-          if (u[s] >= 0 && u[r] > u[s])
-          {
-            emit(u[r], u[s]);
-          }
-        }
-      }
-    }
-  };
-  std::vector<Eigen::Triplet<double>> fixedTriplets;
-  const auto values = [&](const auto& add)
-  {
-    for (size_t e = 0; e < energyFace.size(); ++e)
-    {
-      const int f = energyFace[e];
-      Eigen::Matrix<double, 3, 2> E;
-      E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
-      E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
-      const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
-      if (gradient)
-      {
-        // planes g1x, g1y, g1z, g2x, g2y, g2z
-        for (int row = 0; row < 2; ++row)
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            (*gradient)[(3 * row + c) * numEnergy + e] = P.shear[f] / shearUnit * pinv(row, c);
-          }
-        }
-      }
-      Eigen::Matrix3d B; // rows: hat-function gradients of the face's points a, b, c
-      B.row(0) = -pinv.row(0) - pinv.row(1);
-      B.row(1) = pinv.row(0);
-      B.row(2) = pinv.row(1);
-      const Eigen::Matrix3d K = P.shear[f] / shearUnit * (B * B.transpose());
-      for (int r = 0; r < 3; ++r)
-      {
-        const int ur = unknown[P.faces(f, r)];
-        if (ur < 0)
-        {
-          continue;
-        }
-        for (int s = 0; s < 3; ++s)
-        {
-          const int ps = P.faces(f, s);
-          const int us = unknown[ps];
-          if (us >= 0)
-          {
-            if (ur >= us)
-            {
-              add(ur, us, K(r, s));
-            }
-          }
-          else if (LFixed)
-          {
-            fixedTriplets.emplace_back(ur, fixedColumn[ps], K(r, s));
-          }
-        }
-      }
-    }
-  };
-  SparseMatrix L = assemble_lower(numFree, pairs, values);
-  if (LFixed)
-  {
-    LFixed->setFromTriplets(fixedTriplets.begin(), fixedTriplets.end());
-  }
-  return L;
-}
-} // namespace
-
 Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& progress)
 {
-  Report report;
   this->IsPrepared = false;
   this->PreparationId = 0;
   this->Problem = std::move(problem);
-  const DeformProblem& P = this->Problem;
-  const int n = static_cast<int>(P.rest.rows());
-  const int m = static_cast<int>(P.faces.rows());
-  const int k = P.numAnchors;
-  const auto label = [&](int f) { return P.faceLabel.empty() ? static_cast<long long>(f) : P.faceLabel[f]; };
-  const auto active = [&](int f) { return P.region.empty() || P.region[f] != 0; };
+  Report report = validate_problem(this->Problem);
+  if (!report.ok)
+  {
+    return report;
+  }
   const auto step = [&](double fraction)
   {
     if (progress && !progress(fraction))
@@ -147,162 +35,37 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
     return true;
   };
-
-  // ---- validation: every message names the culprit
-  if (m == 0)
-  {
-    return report.fail("the mesh has no triangles");
-  }
-  if (k < 1)
-  {
-    return report.fail("no anchors: select at least one anchor patch");
-  }
-  // Sizes first: every message below may name a cell through faceLabel.
-  if (P.shear.size() != m || P.anchorOfFace.size() != m ||
-      static_cast<Eigen::Index>(P.bending.size()) != static_cast<Eigen::Index>(P.duals.size()) ||
-      (!P.region.empty() && static_cast<int>(P.region.size()) != m) ||
-      (!P.faceLabel.empty() && static_cast<int>(P.faceLabel.size()) != m) ||
-      (!P.pointLabel.empty() && static_cast<int>(P.pointLabel.size()) != n) || static_cast<int>(P.pinned.size()) != k)
-  {
-    return report.fail("internal error: problem arrays have inconsistent sizes");
-  }
-  for (int f = 0; f < m; ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      if (P.faces(f, c) < 0 || P.faces(f, c) >= n)
-      {
-        return report.fail(cat("cell ", label(f), " uses point ", P.faces(f, c), " beyond the ", n, " points"));
-      }
-    }
-  }
-  // Every point, used by a triangle or not: the output copies the unused ones.
-  for (int p = 0; p < n; ++p)
-  {
-    if (!P.rest.row(p).allFinite())
-    {
-      return report.fail(cat("point ",
-        P.point_label(p),
-        " has a non-finite coordinate (",
-        P.rest(p, 0),
-        " ",
-        P.rest(p, 1),
-        " ",
-        P.rest(p, 2),
-        "): fix or remove it (every output point must be finite)"));
-    }
-  }
-  {
-    // Lengths are squared (areas, the normal matrix) and cubed (volumes): a mesh far outside
-    // unit scale overflows or underflows double precision silently.
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-    for (int f = 0; f < m; ++f)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        lo = lo.cwiseMin(P.rest.row(P.faces(f, c)).transpose());
-        hi = hi.cwiseMax(P.rest.row(P.faces(f, c)).transpose());
-      }
-    }
-    const double diagonal = (hi - lo).stableNorm();
-    if (diagonal == 0.0)
-    {
-      return report.fail(cat("all the triangles' points coincide (at ",
-        lo[0],
-        " ",
-        lo[1],
-        " ",
-        lo[2],
-        "), e.g. a small mesh far from the origin lost in rounding: nothing to deform"));
-    }
-    if (!(diagonal >= 1e-50 && diagonal <= 1e50))
-    {
-      return report.fail(cat("the mesh's size (bounding-box diagonal ",
-        diagonal,
-        ") is outside 1e-50 to 1e50, where squared and cubed lengths overflow or underflow double "
-        "precision: scale the coordinates (e.g. with a Transform filter)"));
-    }
-  }
-  if (Eigen::Index bad = first_invalid_stiffness(P.shear.array()); bad >= 0)
-  {
-    return report.fail(
-      cat("shear stiffness ", P.shear[bad], " of cell ", label(static_cast<int>(bad)), " is not a finite number > 0"));
-  }
-  if (!P.axisBending.empty() && P.axisBending.size() != 3)
-  {
-    return report.fail("internal error: anisotropic bending needs three fields");
-  }
-  // The isotropic message ("bending stiffness 0 across the edge ...") names the value first;
-  // an axis field's says which axis.
-  const auto invalidBending = [&](const Eigen::VectorXd& phi, const std::string& what) -> std::string
-  {
-    const Eigen::Index bad = first_invalid_stiffness(phi.array());
-    if (bad < 0)
-    {
-      return {};
-    }
-    const DualEdge& e = P.duals[bad];
-    return cat(what,
-      phi[bad],
-      " across the edge (",
-      P.point_label(e.point[0]),
-      ", ",
-      P.point_label(e.point[1]),
-      ") of cells ",
-      label(e.face[0]),
-      " and ",
-      label(e.face[1]),
-      " is not a finite number > 0");
-  };
-  for (size_t c = 0; c < P.axisBending.size(); ++c)
-  {
-    if (P.axisBending[c].size() != static_cast<Eigen::Index>(P.duals.size()))
-    {
-      return report.fail("internal error: an anisotropic bending field has the wrong size");
-    }
-    if (std::string why = invalidBending(P.axisBending[c], cat("bending stiffness about axis ", c + 1, ": "));
-        !why.empty())
-    {
-      return report.fail(why);
-    }
-  }
-  if (std::string why = invalidBending(P.bending, "bending stiffness "); !why.empty())
-  {
-    return report.fail(why);
-  }
-  std::vector<int> anchorFaces(k, 0), anchorActiveFaces(k, 0);
-  for (int f = 0; f < m; ++f)
-  {
-    const int a = P.anchorOfFace[f];
-    if (a >= k)
-    {
-      return report.fail(cat("cell ", label(f), " has anchor id ", a, " but only ", k, " anchors are defined"));
-    }
-    if (a >= 0)
-    {
-      ++anchorFaces[a];
-      anchorActiveFaces[a] += active(f) ? 1 : 0;
-    }
-  }
-  for (int a = 0; a < k; ++a)
-  {
-    if (anchorFaces[a] == 0)
-    {
-      return report.fail(cat("anchor ", a, " selects no cells"));
-    }
-    if (anchorActiveFaces[a] == 0)
-    {
-      report.warnings.push_back(cat("anchor ", a, " has no cells inside the region of interest: it is ignored"));
-    }
-  }
-
-  // ---- steps 1 and 2 are independent until deform(): step 1 (blend weights) runs on a
-  // second thread while this one does step 2. The progress callback is only ever called from
-  // this thread; an abort is passed on to step 1 through a flag.
   if (!step(0.0))
   {
     return report;
   }
+  BlendSolveCounts weightCounts;
+  const Report steps = this->prepare_weights_and_positions(progress, weightCounts);
+  report.warnings.insert(report.warnings.end(), steps.warnings.begin(), steps.warnings.end());
+  if (!steps.ok)
+  {
+    report.aborted = steps.aborted;
+    return report.fail(steps.error);
+  }
+  this->gather_energy_weights();
+  if (!step(1.0))
+  {
+    return report;
+  }
+  ++this->Stats.factorizations;
+  this->Stats.weightAnalyses = weightCounts.analyses;
+  this->Stats.weightFactorizations = weightCounts.numericFactorizations;
+  static std::atomic<std::uint64_t> lastPreparation{ 0 };
+  this->PreparationId = ++lastPreparation;
+  this->IsPrepared = true;
+  return report;
+}
+
+Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts)
+{
+  // Steps 1 and 2 are independent until deform(): step 1 runs on a second thread while this
+  // one does step 2. The progress callback is only ever called from this thread; an abort is
+  // passed on to step 1 through a flag.
   std::atomic<bool> abortRequested{ false };
   std::atomic<double> weightsFraction{ 0.0 };
   double positionsFraction = 0.0;
@@ -317,48 +80,19 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
     return !aborted;
   };
+  const auto weightsStep = [&](double fraction)
+  {
+    weightsFraction = fraction;
+    return !abortRequested.load();
+  };
 #ifdef MDCORE_SERIAL // the fuzz build: one thread, so a run's coverage (and result) is reproducible
   const bool concurrent = false;
 #else
   const bool concurrent = std::thread::hardware_concurrency() > 1;
 #endif
-  BlendSolveCounts weightCounts;
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
-    [&]()
-    {
-      this->AxisW.clear();
-      const auto step = [&](double f)
-      {
-        weightsFraction = f;
-        return !abortRequested.load();
-      };
-      if (P.axisBending.empty())
-      {
-        return blend_weights(
-          m, P.duals, P.bending, P.anchorOfFace, k, P.region, P.faceLabel, this->W, step, &weightCounts);
-      }
-      // Anisotropic: one weight solve per axis (same graph, one symbolic analysis, other
-      // stiffness); the scales blend with the mean weights.
-      std::vector<Weights> axisW;
-      const Report r = blend_weights(m,
-        P.duals,
-        { P.axisBending[0], P.axisBending[1], P.axisBending[2] },
-        P.anchorOfFace,
-        k,
-        P.region,
-        P.faceLabel,
-        axisW,
-        step,
-        &weightCounts);
-      if (!r.ok)
-      {
-        return r;
-      }
-      this->W = (axisW[0] + axisW[1] + axisW[2]) / 3.0;
-      this->AxisW = std::move(axisW);
-      return r;
-    });
-  Report positions = this->prepare_positions(positionsStep);
+    [&]() { return this->prepare_weights(weightsStep, weightCounts); });
+  const Report positions = this->prepare_positions(positionsStep);
   if (concurrent)
   {
     while (weights.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
@@ -367,8 +101,8 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
     }
   }
   const Report blendReport = weights.get();
-  // The outcome is that of running step 1, then step 2.
-  report.warnings.insert(report.warnings.end(), blendReport.warnings.begin(), blendReport.warnings.end());
+  Report report;
+  report.warnings = blendReport.warnings;
   if (!blendReport.ok || aborted || positions.aborted)
   {
     report.aborted = blendReport.aborted || aborted || positions.aborted;
@@ -379,7 +113,44 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
   {
     return report.fail(positions.error);
   }
-  // The energy faces' weights, anchor by anchor (deform()'s blend runs over them in order).
+  return report;
+}
+
+Report MaterialDeformer::prepare_weights(const std::function<bool(double)>& step, BlendSolveCounts& counts)
+{
+  const DeformProblem& P = this->Problem;
+  const int m = P.num_faces(), k = P.numAnchors;
+  this->AxisW.clear();
+  if (P.axisBending.empty())
+  {
+    return blend_weights(m, P.duals, P.bending, P.anchorOfFace, k, P.region, P.faceLabel, this->W, step, &counts);
+  }
+  // Anisotropic: one weight solve per axis (same graph, one symbolic analysis, other
+  // stiffness); the scales blend with the mean weights.
+  std::vector<Weights> axisW;
+  const Report r = blend_weights(m,
+    P.duals,
+    { P.axisBending[0], P.axisBending[1], P.axisBending[2] },
+    P.anchorOfFace,
+    k,
+    P.region,
+    P.faceLabel,
+    axisW,
+    step,
+    &counts);
+  if (!r.ok)
+  {
+    return r;
+  }
+  this->W = (axisW[0] + axisW[1] + axisW[2]) / 3.0;
+  this->AxisW = std::move(axisW);
+  return r;
+}
+
+void MaterialDeformer::gather_energy_weights()
+{
+  // Anchor by anchor: deform()'s blend runs over them in order.
+  const int k = this->Problem.numAnchors;
   const size_t numEnergy = this->EnergyFace.size();
   const auto planes = [&](const Weights& weights, std::vector<double>& out)
   {
@@ -404,402 +175,6 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
       planes(this->AxisW[c], this->AxisEnergyWeight[c]);
     }
   }
-  if (!step(1.0))
-  {
-    return report;
-  }
-  ++this->Stats.factorizations;
-  this->Stats.weightAnalyses = weightCounts.analyses;
-  this->Stats.weightFactorizations = weightCounts.numericFactorizations;
-  static std::atomic<std::uint64_t> lastPreparation{ 0 };
-  this->PreparationId = ++lastPreparation;
-  this->IsPrepared = true;
-  return report;
-}
-
-Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& step)
-{
-  Report report;
-  const DeformProblem& P = this->Problem;
-  const int n = static_cast<int>(P.rest.rows());
-  const int m = static_cast<int>(P.faces.rows());
-  const int k = P.numAnchors;
-  const auto label = [&](int f) { return P.faceLabel.empty() ? static_cast<long long>(f) : P.faceLabel[f]; };
-  const auto active = [&](int f) { return P.region.empty() || P.region[f] != 0; };
-
-  // ---- step 2 set-up: degenerate faces, point roles, components
-  std::vector<char> usedByActive(n, 0), usedByInactive(n, 0);
-  for (int f = 0; f < m; ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      (active(f) ? usedByActive : usedByInactive)[P.faces(f, c)] = 1;
-    }
-  }
-  const std::vector<char> positiveArea = positive_area_faces(P.rest, P.faces);
-  this->Degenerate.assign(m, 0);
-  this->EnergyFace.clear();
-  int numDegenerate = 0, firstDegenerate = -1;
-  for (int f = 0; f < m; ++f)
-  {
-    if (!positiveArea[f])
-    {
-      this->Degenerate[f] = 1;
-      if (active(f) && numDegenerate++ == 0)
-      {
-        firstDegenerate = f;
-      }
-    }
-    else if (active(f))
-    {
-      this->EnergyFace.push_back(f);
-    }
-  }
-  this->Stats.degenerateFaces = numDegenerate;
-  if (numDegenerate > 0)
-  {
-    report.warnings.push_back(cat(numDegenerate,
-      " degenerate (zero-area) faces, the first is cell ",
-      label(firstDegenerate),
-      ", are left out of the position solve"));
-  }
-
-  this->PointFix.assign(n, Fix::Unused);
-  for (int p = 0; p < n; ++p)
-  {
-    if (usedByActive[p])
-    {
-      this->PointFix[p] = usedByInactive[p] ? Fix::Rest : Fix::Free;
-    }
-  }
-  // Anchor point sets and rest centroids.
-  std::vector<std::vector<int>> anchorPoints(k);
-  {
-    std::vector<int> seen(n, -1);
-    for (int f = 0; f < m; ++f)
-    {
-      const int a = P.anchorOfFace[f];
-      if (a < 0 || !active(f))
-      {
-        continue;
-      }
-      for (int c = 0; c < 3; ++c)
-      {
-        const int p = P.faces(f, c);
-        if (seen[p] != a)
-        {
-          seen[p] = a; // cheap first filter; points shared by anchors are deduped below
-          anchorPoints[a].push_back(p);
-        }
-      }
-    }
-    for (auto& pts : anchorPoints)
-    {
-      std::sort(pts.begin(), pts.end());
-      pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-    }
-  }
-  this->AnchorCentroid.assign(k, Eigen::Vector3d::Zero());
-  for (int a = 0; a < k; ++a)
-  {
-    for (int p : anchorPoints[a])
-    {
-      this->AnchorCentroid[a] += P.rest.row(p).transpose();
-    }
-    if (!anchorPoints[a].empty())
-    {
-      this->AnchorCentroid[a] /= static_cast<double>(anchorPoints[a].size());
-    }
-  }
-  // Pinned points (CSR: point -> pinned anchors owning it).
-  {
-    std::vector<std::vector<int>> owners(n);
-    int boundaryPinned = 0, firstBoundaryPinned = -1;
-    for (int a = 0; a < k; ++a)
-    {
-      if (!P.pinned[a])
-      {
-        continue;
-      }
-      for (int p : anchorPoints[a])
-      {
-        if (this->PointFix[p] == Fix::Rest)
-        {
-          if (boundaryPinned++ == 0)
-          {
-            firstBoundaryPinned = p;
-          }
-          continue;
-        }
-        owners[p].push_back(a);
-      }
-    }
-    if (boundaryPinned > 0)
-    {
-      report.warnings.push_back(cat(boundaryPinned,
-        " pinned points on the region boundary (the first is point ",
-        P.point_label(firstBoundaryPinned),
-        ") keep their rest positions"));
-    }
-    this->PinnedPoint.clear();
-    this->PinnedStart.assign(1, 0);
-    this->PinnedAnchor.clear();
-    for (int p = 0; p < n; ++p)
-    {
-      if (!owners[p].empty())
-      {
-        this->PointFix[p] = Fix::Pinned;
-        this->PinnedPoint.push_back(p);
-        this->PinnedAnchor.insert(this->PinnedAnchor.end(), owners[p].begin(), owners[p].end());
-        this->PinnedStart.push_back(static_cast<int>(this->PinnedAnchor.size()));
-      }
-    }
-  }
-  // Free points whose faces all have zero area: no energy term holds them, so each is
-  // carried by the nearest face of positive area around it (attach_to_nearest_faces).
-  this->Carried.clear();
-  {
-    std::vector<char> hasEnergy(n, 0), energy(m, 0), walkable(m, 0);
-    for (int f : this->EnergyFace)
-    {
-      energy[f] = 1;
-      for (int c = 0; c < 3; ++c)
-      {
-        hasEnergy[P.faces(f, c)] = 1;
-      }
-    }
-    std::vector<int> degenerateOnly;
-    for (int p = 0; p < n; ++p)
-    {
-      if (this->PointFix[p] == Fix::Free && !hasEnergy[p])
-      {
-        degenerateOnly.push_back(p);
-        this->PointFix[p] = Fix::Unused; // not solved: carried, or left at rest
-      }
-    }
-    if (!degenerateOnly.empty())
-    {
-      for (int f = 0; f < m; ++f)
-      {
-        walkable[f] = active(f) ? 1 : 0;
-      }
-      std::vector<int> unplaced;
-      this->Carried = attach_to_nearest_faces(P.rest, P.faces, energy, walkable, degenerateOnly, unplaced);
-      IdSample sample, left;
-      for (int p : degenerateOnly)
-      {
-        sample.add(P.point_label(p));
-      }
-      for (int p : unplaced)
-      {
-        left.add(P.point_label(p));
-      }
-      report.warnings.push_back(cat(sample.count,
-        sample.count == 1 ? " point lies only on degenerate (zero-area) faces, the first point "
-                          : " points lie only on degenerate (zero-area) faces, the first points ",
-        sample.ids(),
-        ": each moves rigidly with the nearest face of positive area around it",
-        left.empty() ? std::string()
-                     : cat("; ", left.count, " (the first ", left.ids(), ") have none and keep their rest positions")));
-    }
-  }
-  // Components of the step-2 energy; fix the translation of those without a fixed point.
-  this->Gauges.clear();
-  {
-    std::vector<int> parent(n);
-    std::iota(parent.begin(), parent.end(), 0);
-    for (int f : this->EnergyFace)
-    {
-      const int r0 = find_root(parent, P.faces(f, 0));
-      parent[find_root(parent, P.faces(f, 1))] = r0;
-      parent[find_root(parent, P.faces(f, 2))] = r0;
-    }
-    std::vector<char> rootFixed(n, 0);
-    std::vector<int> rootPoints(n, 0);
-    for (int p = 0; p < n; ++p)
-    {
-      if (this->PointFix[p] == Fix::Free || this->PointFix[p] == Fix::Pinned ||
-          (this->PointFix[p] == Fix::Rest && usedByActive[p]))
-      {
-        const int r = find_root(parent, p);
-        ++rootPoints[r];
-        if (this->PointFix[p] != Fix::Free)
-        {
-          rootFixed[r] = 1;
-        }
-      }
-    }
-    // The lowest-numbered anchor with a free point in a component claims its gauge.
-    std::vector<int> rootGauge(n, -1), gaugeAnchor;
-    for (int a = 0; a < k; ++a)
-    {
-      for (int p : anchorPoints[a])
-      {
-        const int r = find_root(parent, p);
-        if (this->PointFix[p] == Fix::Free && !rootFixed[r] && rootGauge[r] < 0)
-        {
-          rootGauge[r] = static_cast<int>(this->Gauges.size());
-          this->Gauges.push_back(Gauge{ {}, {}, Eigen::Vector3d::Zero() });
-          gaugeAnchor.push_back(a);
-        }
-      }
-    }
-    for (size_t g = 0; g < this->Gauges.size(); ++g)
-    {
-      for (int p : anchorPoints[gaugeAnchor[g]])
-      {
-        if (this->PointFix[p] == Fix::Free && rootGauge[find_root(parent, p)] == static_cast<int>(g))
-        {
-          this->Gauges[g].anchorPoints.push_back(p);
-          this->Gauges[g].restCentroid += P.rest.row(p).transpose();
-        }
-      }
-      this->Gauges[g].restCentroid /= static_cast<double>(this->Gauges[g].anchorPoints.size());
-    }
-    std::vector<int> unanchoredSize(n, 0);
-    IdSample unanchored;
-    std::size_t unanchoredPoints = 0;
-    for (int p = 0; p < n; ++p)
-    {
-      if (this->PointFix[p] != Fix::Free)
-      {
-        continue;
-      }
-      const int r = find_root(parent, p);
-      if (rootFixed[r])
-      {
-        continue;
-      }
-      if (rootGauge[r] >= 0)
-      {
-        this->Gauges[rootGauge[r]].points.push_back(p);
-      }
-      else
-      {
-        if (unanchoredSize[r]++ == 0)
-        {
-          unanchored.add(P.point_label(p));
-        }
-        ++unanchoredPoints;
-        this->PointFix[p] = Fix::Rest;
-      }
-    }
-    if (!unanchored.empty())
-    {
-      const bool one = unanchored.count == 1;
-      report.warnings.push_back(cat(unanchored.count,
-        one ? " connected component" : " connected components",
-        " with no anchor and no fixed point (",
-        unanchoredPoints,
-        " points; the first point of each: ",
-        unanchored.ids(),
-        one ? ") keeps its rest positions" : ") keep their rest positions"));
-    }
-    // One Dirichlet point per gauge removes the translation null space; the gauge shift
-    // after the solve then puts the anchor's centroid back at c.
-    for (Gauge& g : this->Gauges)
-    {
-      this->PointFix[g.anchorPoints.front()] = Fix::Rest;
-    }
-  }
-  if (!step(0.3))
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  }
-
-  // ---- step 2 normal matrix
-  this->Unknown.assign(n, -1);
-  this->FreePoint.clear();
-  this->FixedPoint.clear();
-  std::vector<int> fixedColumn(n, -1);
-  for (int p = 0; p < n; ++p)
-  {
-    if (this->PointFix[p] == Fix::Free)
-    {
-      this->Unknown[p] = static_cast<int>(this->FreePoint.size());
-      this->FreePoint.push_back(p);
-    }
-    else if (this->PointFix[p] != Fix::Unused)
-    {
-      fixedColumn[p] = static_cast<int>(this->FixedPoint.size());
-      this->FixedPoint.push_back(p);
-    }
-  }
-  const int numFree = static_cast<int>(this->FreePoint.size());
-  this->LFixed.resize(numFree, static_cast<Eigen::Index>(this->FixedPoint.size()));
-  SparseMatrix L =
-    assemble_normal_matrix(P, this->EnergyFace, this->Unknown, numFree, fixedColumn, &this->LFixed, &this->Gradient);
-  this->EnergyUnknown.resize(3 * this->EnergyFace.size());
-  for (size_t e = 0; e < this->EnergyFace.size(); ++e)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      this->EnergyUnknown[3 * e + c] = this->Unknown[P.faces(this->EnergyFace[e], c)];
-    }
-  }
-  this->Solver = SparseSPDSolver();
-  if (numFree > 0)
-  {
-    if (!step(0.5))
-    {
-      report.aborted = true;
-      return report.fail("aborted");
-    }
-    if (!this->Solver.factorize(L))
-    {
-      // Name the likely culprit: the thinnest face (height / longest edge), whose stiffness
-      // grows like 1 / height^2.
-      double thinnest = INFINITY;
-      int thinFace = -1;
-      for (const int f : this->EnergyFace)
-      {
-        const Eigen::Vector3d a = P.rest.row(P.faces(f, 0)), b = P.rest.row(P.faces(f, 1)),
-                              c = P.rest.row(P.faces(f, 2));
-        const double longest2 = std::max({ (b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm() });
-        const double ratio = (b - a).cross(c - a).norm() / longest2; // height / longest edge
-        if (ratio < thinnest)
-        {
-          thinnest = ratio;
-          thinFace = f;
-        }
-      }
-      return report.fail("position system: " + this->Solver.error() +
-                         (thinFace >= 0 && thinnest < 1e-6
-                             ? cat("; the thinnest face is cell ",
-                                 label(thinFace),
-                                 " (height / longest edge ",
-                                 thinnest,
-                                 "): needle faces make the system too ill-conditioned, collapse or remove them")
-                             : std::string()));
-    }
-    L = SparseMatrix(); // the factor has its own copy
-  }
-  this->Rhs.resize(numFree, 3);
-  this->Stats.freePoints = numFree;
-  this->Stats.freeFaces = 0;
-  for (int f = 0; f < m; ++f)
-  {
-    this->Stats.freeFaces += (active(f) && P.anchorOfFace[f] < 0) ? 1 : 0;
-  }
-  this->Stats.factorNonZeros = this->Solver.factorNonZeros();
-  if (!step(1.0))
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  }
-  return report;
-}
-
-SparseMatrix MaterialDeformer::positionMatrix() const
-{
-  if (!this->IsPrepared)
-  {
-    return SparseMatrix(
-      static_cast<Eigen::Index>(this->FreePoint.size()), static_cast<Eigen::Index>(this->FreePoint.size()));
-  }
-  return assemble_normal_matrix(
-    this->Problem, this->EnergyFace, this->Unknown, static_cast<int>(this->FreePoint.size()), {}, nullptr, nullptr);
 }
 
 void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog,

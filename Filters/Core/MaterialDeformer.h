@@ -29,10 +29,19 @@ struct DeformProblem
   /// against rotation about the three axes of the frame given to deform().
   std::vector<Eigen::VectorXd> axisBending;
 
+  int num_points() const { return static_cast<int>(this->rest.rows()); }
+  int num_faces() const { return static_cast<int>(this->faces.rows()); }
+  /// Whether face f is in the region of interest.
+  bool active(int f) const { return this->region.empty() || this->region[f] != 0; }
   /// The id that messages use for point p (pointLabel's entry, else p).
   long long point_label(int p) const
   {
     return this->pointLabel.size() == static_cast<size_t>(this->rest.rows()) ? this->pointLabel[p] : p;
+  }
+  /// The id that messages use for face f (faceLabel's entry, else f).
+  long long face_label(int f) const
+  {
+    return this->faceLabel.size() == static_cast<size_t>(this->faces.rows()) ? this->faceLabel[f] : f;
   }
 };
 
@@ -107,9 +116,34 @@ public:
   SparseMatrix positionMatrix() const;
 
 private:
+  /// Steps 1 and 2 of prepare(), concurrently when there is a second core; the outcome is that
+  /// of running step 1, then step 2.
+  Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
+  /// Step 1 (docs/method.md, Step 1): W, and AxisW with anisotropic bending. step(fraction of
+  /// this step) returns false to abort.
+  Report prepare_weights(const std::function<bool(double)>& step, BlendSolveCounts& counts);
+  /// EnergyWeight and AxisEnergyWeight from W and AxisW.
+  void gather_energy_weights();
+
   /// Step 2 of prepare() (docs/method.md, Step 2): point roles, normal matrix, factorization.
-  /// step(fraction of this step) returns false to abort.
+  /// step(fraction of this step) returns false to abort. Its steps, in order:
   Report prepare_positions(const std::function<bool(double)>& step);
+  /// Degenerate and EnergyFace; warns of degenerate faces in the region.
+  void find_energy_faces(Report& report);
+  /// PointFix from the faces' use of each point: Free inside the region, Rest on its boundary,
+  /// Unused outside.
+  void assign_point_roles();
+  /// Pinned points and their owning anchors (PinnedPoint, PinnedStart, PinnedAnchor); warns of
+  /// pinned points on the region boundary, which stay at rest.
+  void pin_points(const std::vector<std::vector<int>>& anchorPoints, Report& report);
+  /// Carried: free points on degenerate faces only, each carried by a face of positive area.
+  void carry_degenerate_only_points(Report& report);
+  /// Gauges for the energy's components without a fixed point (one Dirichlet point each);
+  /// components with no anchor either keep their rest positions, with a warning.
+  void fix_gauges(const std::vector<std::vector<int>>& anchorPoints, Report& report);
+  /// Unknown, FreePoint, FixedPoint, LFixed, Gradient, EnergyUnknown and the factored Solver;
+  /// false (report failed, or aborted) if the factorization fails or step says to abort.
+  bool factor_position_system(const std::function<bool(double)>& step, Report& report);
   /// solve_positions with logOf(faces, count, rx, ry, rz, logScale): the log transforms of
   /// faces[0, count) (rotation vector components and log scale).
   template<typename LogOfFace>

@@ -1,5 +1,7 @@
 // MaterialDeformer invariants: identity, rigid motions, stiffness scaling, a 720-degree
-// twist, pinned targets, the translation gauge, the region of interest and the caches.
+// twist, pinned targets, the translation gauge, the region of interest and the caches; the
+// problem's labels and validation.
+#include "ProblemValidation.h"
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>
@@ -667,4 +669,74 @@ TEST(MaterialDeformer, AnisotropicAxesAreIndependent)
   ASSERT_TRUE(a.deform(T, X).ok);
   ASSERT_TRUE(b.deform(T, Y, frame).ok);
   EXPECT_LT(max_abs_diff(X, Y), 1e-9 * diagonal(X)) << "rotation about the frame's first axis";
+}
+
+// Faces and points are named by their labels where the problem has them (of the right size),
+// else by their indices; a face is active without a region or where its flag is set.
+TEST(MaterialDeformer, ProblemLabelsAndRegion)
+{
+  const TriangleMesh grid = make_grid(2, 1, 2, 1); // 6 points, 4 faces
+  DeformProblem p = make_problem(grid, Eigen::VectorXi::Constant(4, -1), 1);
+  EXPECT_EQ(p.num_points(), 6);
+  EXPECT_EQ(p.num_faces(), 4);
+  EXPECT_EQ(p.face_label(3), 3);
+  EXPECT_EQ(p.point_label(5), 5);
+  EXPECT_TRUE(p.active(2));
+  p.faceLabel = { 10, 11, 12, 13 };
+  p.pointLabel = { 20, 21, 22, 23, 24, 25 };
+  p.region = { 1, 0, 1, 1 };
+  EXPECT_EQ(p.face_label(3), 13);
+  EXPECT_EQ(p.point_label(5), 25);
+  EXPECT_TRUE(p.active(0));
+  EXPECT_FALSE(p.active(1));
+  p.faceLabel.pop_back();
+  EXPECT_EQ(p.face_label(2), 2);
+}
+
+// validate_problem is prepare()'s check: what it rejects prepare() rejects with the same
+// message (sizes before anything that names a cell), and its warnings are prepare()'s first.
+TEST(MaterialDeformer, ValidateProblemIsPreparesCheck)
+{
+  const TriangleMesh grid = make_grid(4, 1, 4, 1);
+  const Eigen::VectorXi anchor = anchors_where(grid,
+    { [](const Eigen::RowVector3d& x) { return x.x() <= 1.0; },
+      [](const Eigen::RowVector3d& x) { return x.x() >= 3.0; } });
+  const DeformProblem good = make_problem(grid, anchor, 2);
+  Report r = validate_problem(good);
+  EXPECT_TRUE(r.ok && r.warnings.empty()) << r.error;
+
+  DeformProblem outside = good; // anchor 1 outside the region: a warning, not an error
+  outside.region.assign(good.faces.rows(), 1);
+  for (Eigen::Index f = 0; f < good.faces.rows(); ++f)
+  {
+    outside.region[f] = good.anchorOfFace[f] == 1 ? 0 : 1;
+  }
+  r = validate_problem(outside);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0], "anchor 1 has no cells inside the region of interest: it is ignored");
+  MaterialDeformer d;
+  const Report prepared = d.prepare(outside);
+  ASSERT_FALSE(prepared.warnings.empty());
+  EXPECT_EQ(prepared.warnings[0], r.warnings[0]);
+
+  DeformProblem bad = good;
+  bad.shear[2] = 0.0;
+  bad.faceLabel = { 100, 101, 102 }; // too few labels: the size message comes first
+  EXPECT_EQ(validate_problem(bad).error, "internal error: problem arrays have inconsistent sizes");
+  bad.faceLabel.resize(static_cast<size_t>(good.faces.rows()), 0);
+  bad.faceLabel[2] = 102;
+  EXPECT_EQ(validate_problem(bad).error, "shear stiffness 0 of cell 102 is not a finite number > 0");
+  EXPECT_EQ(d.prepare(bad).error, validate_problem(bad).error);
+  EXPECT_FALSE(d.prepared());
+  bad = good;
+  bad.anchorOfFace[0] = 2;
+  EXPECT_EQ(validate_problem(bad).error, "cell 0 has anchor id 2 but only 2 anchors are defined");
+  bad = good;
+  bad.axisBending.assign(2, good.bending);
+  EXPECT_EQ(validate_problem(bad).error, "internal error: anisotropic bending needs three fields");
+  bad.axisBending.assign(3, good.bending);
+  bad.axisBending[1][0] = -1.0;
+  EXPECT_TRUE(contains(validate_problem(bad).error, "bending stiffness about axis 2: -1 across the edge"))
+    << validate_problem(bad).error;
 }
