@@ -9,6 +9,224 @@
 
 namespace mdcore
 {
+namespace
+{
+bool is_active(const std::vector<char>& activeFace, int f)
+{
+  return activeFace.empty() || activeFace[f] != 0;
+}
+
+/// The weights every field shares: one-hot rows on the active anchor faces, zero elsewhere.
+/// freeIndex (#F) gets each active free face's index among them, -1 for the others.
+Weights anchor_weights(int numFaces,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  std::vector<int>& freeIndex,
+  int& numFree)
+{
+  Weights W = Weights::Zero(numFaces, numAnchors);
+  freeIndex.assign(numFaces, -1);
+  numFree = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    if (!is_active(activeFace, f))
+    {
+      continue;
+    }
+    if (anchorOfFace[f] >= 0)
+    {
+      W(f, anchorOfFace[f]) = 1.0;
+    }
+    else
+    {
+      freeIndex[f] = numFree++;
+    }
+  }
+  return W;
+}
+
+/// Per free face (by freeIndex), whether its dual-graph component of free faces is linked to
+/// an anchor face by a dual edge: only those components have a solvable Laplacian. parent gets
+/// the components (union-find over the free indices).
+std::vector<char> anchored_free_faces(const std::vector<DualEdge>& duals,
+  const std::vector<char>& activeFace,
+  const std::vector<int>& freeIndex,
+  int numFree,
+  std::vector<int>& parent)
+{
+  parent.resize(numFree);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> touchesAnchor(numFree, 0);
+  for (const DualEdge& e : duals)
+  {
+    const int f0 = e.face[0], f1 = e.face[1];
+    if (!is_active(activeFace, f0) || !is_active(activeFace, f1))
+    {
+      continue;
+    }
+    const int i0 = freeIndex[f0], i1 = freeIndex[f1];
+    if (i0 >= 0 && i1 >= 0)
+    {
+      parent[find_root(parent, i0)] = find_root(parent, i1);
+    }
+    else if (i0 >= 0 || i1 >= 0)
+    {
+      touchesAnchor[i0 >= 0 ? i0 : i1] = 1;
+    }
+  }
+  std::vector<char> rootAnchored(numFree, 0);
+  for (int i = 0; i < numFree; ++i)
+  {
+    if (touchesAnchor[i])
+    {
+      rootAnchored[find_root(parent, i)] = 1;
+    }
+  }
+  return rootAnchored;
+}
+
+/// #F: each face's unknown of the weight solve (the free faces of anchored components, in face
+/// order), -1 for the others. Warns of the components without an anchor, named by their first
+/// cells (faceLabel's ids if it is #F long), which keep the identity.
+std::vector<int> weight_unknowns(const std::vector<DualEdge>& duals,
+  const std::vector<char>& activeFace,
+  const std::vector<int>& freeIndex,
+  int numFree,
+  const std::vector<long long>& faceLabel,
+  int& numUnknowns,
+  Report& report)
+{
+  const int numFaces = static_cast<int>(freeIndex.size());
+  std::vector<int> parent;
+  const std::vector<char> rootAnchored = anchored_free_faces(duals, activeFace, freeIndex, numFree, parent);
+  std::vector<int> unknown(numFaces, -1);
+  std::vector<int> unanchoredSize(numFree, 0), unanchoredFirst(numFree, -1);
+  numUnknowns = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    if (freeIndex[f] < 0)
+    {
+      continue;
+    }
+    const int root = find_root(parent, freeIndex[f]);
+    if (rootAnchored[root])
+    {
+      unknown[f] = numUnknowns++;
+    }
+    else if (unanchoredSize[root]++ == 0)
+    {
+      unanchoredFirst[root] = f;
+    }
+  }
+  IdSample unanchored;
+  std::size_t unanchoredFaces = 0;
+  for (int r = 0; r < numFree; ++r)
+  {
+    if (unanchoredSize[r] > 0)
+    {
+      const int f = unanchoredFirst[r];
+      unanchored.add(faceLabel.size() == static_cast<size_t>(numFaces) ? faceLabel[f] : static_cast<long long>(f));
+      unanchoredFaces += static_cast<std::size_t>(unanchoredSize[r]);
+    }
+  }
+  if (!unanchored.empty())
+  {
+    report.warnings.push_back(cat(unanchored.count,
+      unanchored.count == 1 ? " dual-graph component" : " dual-graph components",
+      " without an anchor (",
+      unanchoredFaces,
+      " faces; the first cell of each: ",
+      unanchored.ids(),
+      unanchored.count == 1 ? ") keeps the identity transform" : ") keep the identity transform"));
+  }
+  return unknown;
+}
+
+/// The lower triangle of the bending-weighted dual-graph Laplacian on the unknowns, and rhs
+/// (#unknowns by k) the stiffness of each unknown's dual edges to each anchor. The field is
+/// divided by its largest value over the active dual edges: the weights do not change, and the
+/// row sums stay finite for stiffness near the largest double.
+SparseMatrix weight_laplacian(const std::vector<DualEdge>& duals,
+  const Eigen::Ref<const Eigen::VectorXd>& bending,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<int>& unknown,
+  int numUnknowns,
+  Eigen::MatrixXd& rhs)
+{
+  const auto activeEdge = [&](const DualEdge& e)
+  { return is_active(activeFace, e.face[0]) && is_active(activeFace, e.face[1]); };
+  double largest = 0.0;
+  for (size_t d = 0; d < duals.size(); ++d)
+  {
+    if (activeEdge(duals[d]))
+    {
+      largest = std::max(largest, bending[static_cast<Eigen::Index>(d)]);
+    }
+  }
+  const double unit = largest > 0.0 ? largest : 1.0; // divide: 1 / DBL_MAX is denormal
+  const auto pairs = [&](const auto& emit)
+  {
+    for (const DualEdge& e : duals)
+    {
+      const int i0 = unknown[e.face[0]], i1 = unknown[e.face[1]];
+      if (activeEdge(e) && i0 >= 0 && i1 >= 0 && i0 != i1)
+      {
+        emit(std::max(i0, i1), std::min(i0, i1));
+      }
+    }
+  };
+  rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
+  const auto values = [&](const auto& add)
+  {
+    for (size_t d = 0; d < duals.size(); ++d)
+    {
+      const DualEdge& e = duals[d];
+      if (!activeEdge(e))
+      {
+        continue;
+      }
+      const int i0 = unknown[e.face[0]], i1 = unknown[e.face[1]];
+      const double w = bending[static_cast<Eigen::Index>(d)] / unit;
+      if (i0 >= 0 && i1 >= 0)
+      {
+        add(i0, i0, w);
+        add(i1, i1, w);
+        add(std::max(i0, i1), std::min(i0, i1), -w);
+      }
+      else if (i0 >= 0)
+      {
+        add(i0, i0, w);
+        rhs(i0, anchorOfFace[e.face[1]]) += w;
+      }
+      else if (i1 >= 0)
+      {
+        add(i1, i1, w);
+        rhs(i1, anchorOfFace[e.face[0]]) += w;
+      }
+    }
+  };
+  return assemble_lower(numUnknowns, pairs, values);
+}
+
+/// The solution of L x = rhs by the factored solver, with one step of iterative refinement.
+/// With uniform stiffness the Laplacian's entries are small integers, which an LDL^T
+/// factorization happens to treat more exactly than the LL^T one of the solver (measured on a
+/// 60k-face torus: 1e-11 against 1e-13 from the exact weights); one step gives back more than
+/// the difference (5e-14) for one more back-substitution.
+Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
+{
+  Eigen::MatrixXd x = rhs;
+  solver.solve(x);
+  rhs -= L.selfadjointView<Eigen::Lower>() * x;
+  solver.solve(rhs);
+  rhs += x;
+  return rhs;
+}
+} // namespace
+
 Report blend_weights(int numFaces,
   const std::vector<DualEdge>& duals,
   const Eigen::Ref<const Eigen::VectorXd>& bending,
@@ -44,177 +262,30 @@ Report blend_weights(int numFaces,
   Report report;
   const int numFields = static_cast<int>(bendings.size());
   const auto aborted = [&](double fraction) { return progress && !progress(fraction); };
-  const auto active = [&](int f) { return activeFace.empty() || activeFace[f] != 0; };
-  const auto label = [&](int f)
-  { return faceLabel.size() == static_cast<size_t>(numFaces) ? faceLabel[f] : static_cast<long long>(f); };
-
-  Weights W = Weights::Zero(numFaces, numAnchors);
-  std::vector<int> freeIndex(numFaces, -1);
+  std::vector<int> freeIndex;
   int numFree = 0;
-  for (int f = 0; f < numFaces; ++f)
-  {
-    if (!active(f))
-    {
-      continue;
-    }
-    if (anchorOfFace[f] >= 0)
-    {
-      W(f, anchorOfFace[f]) = 1.0;
-    }
-    else
-    {
-      freeIndex[f] = numFree++;
-    }
-  }
-  fieldW.assign(static_cast<size_t>(numFields), W);
+  fieldW.assign(
+    static_cast<size_t>(numFields), anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace, freeIndex, numFree));
   if (numFree == 0 || numFields == 0)
   {
     return report;
   }
-
-  // Components of free faces; a component is solvable iff a dual edge links it to an anchor.
-  std::vector<int> parent(numFree);
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<char> touchesAnchor(numFree, 0);
-  for (const DualEdge& e : duals)
-  {
-    const int f0 = e.face[0], f1 = e.face[1];
-    if (!active(f0) || !active(f1))
-    {
-      continue;
-    }
-    const int i0 = freeIndex[f0], i1 = freeIndex[f1];
-    if (i0 >= 0 && i1 >= 0)
-    {
-      parent[find_root(parent, i0)] = find_root(parent, i1);
-    }
-    else if (i0 >= 0 || i1 >= 0)
-    {
-      touchesAnchor[i0 >= 0 ? i0 : i1] = 1;
-    }
-  }
-  std::vector<char> rootAnchored(numFree, 0);
-  for (int i = 0; i < numFree; ++i)
-  {
-    if (touchesAnchor[i])
-    {
-      rootAnchored[find_root(parent, i)] = 1;
-    }
-  }
-  // Renumber: unknowns are the free faces of anchored components.
-  std::vector<int> unknown(numFree, -1);
-  std::vector<int> unanchoredSize(numFree, 0), unanchoredFirst(numFree, -1);
   int numUnknowns = 0;
-  for (int f = 0; f < numFaces; ++f)
-  {
-    const int i = freeIndex[f];
-    if (i < 0)
-    {
-      continue;
-    }
-    const int root = find_root(parent, i);
-    if (rootAnchored[root])
-    {
-      unknown[i] = numUnknowns++;
-    }
-    else
-    {
-      if (unanchoredSize[root]++ == 0)
-      {
-        unanchoredFirst[root] = f;
-      }
-    }
-  }
-  IdSample unanchored;
-  std::size_t unanchoredFaces = 0;
-  for (int r = 0; r < numFree; ++r)
-  {
-    if (unanchoredSize[r] > 0)
-    {
-      unanchored.add(label(unanchoredFirst[r]));
-      unanchoredFaces += static_cast<std::size_t>(unanchoredSize[r]);
-    }
-  }
-  if (!unanchored.empty())
-  {
-    report.warnings.push_back(cat(unanchored.count,
-      unanchored.count == 1 ? " dual-graph component" : " dual-graph components",
-      " without an anchor (",
-      unanchoredFaces,
-      " faces; the first cell of each: ",
-      unanchored.ids(),
-      unanchored.count == 1 ? ") keeps the identity transform" : ") keep the identity transform"));
-  }
+  const std::vector<int> unknown =
+    weight_unknowns(duals, activeFace, freeIndex, numFree, faceLabel, numUnknowns, report);
   if (numUnknowns == 0)
   {
     return report;
   }
-
-  const auto unknownOf = [&](int f) { return freeIndex[f] >= 0 ? unknown[freeIndex[f]] : -1; };
-  const auto pairs = [&](const auto& emit)
-  {
-    for (const DualEdge& e : duals)
-    {
-      if (active(e.face[0]) && active(e.face[1]))
-      {
-        const int i0 = unknownOf(e.face[0]), i1 = unknownOf(e.face[1]);
-        if (i0 >= 0 && i1 >= 0 && i0 != i1)
-        {
-          emit(std::max(i0, i1), std::min(i0, i1));
-        }
-      }
-    }
-  };
   // Every field's Laplacian has the pattern of the dual graph on the unknowns: one symbolic
   // analysis, then one numeric factorization per field.
   SparseSPDSolver solver;
   for (int c = 0; c < numFields; ++c)
   {
-    const auto& bending = bendings[static_cast<size_t>(c)];
     const auto fraction = [&](double f) { return (c + f) / numFields; };
-    // The weights do not change when a field is scaled; dividing by its largest value keeps
-    // the Laplacian's row sums finite for stiffness near the largest double.
-    double largest = 0.0;
-    for (size_t d = 0; d < duals.size(); ++d)
-    {
-      if (active(duals[d].face[0]) && active(duals[d].face[1]))
-      {
-        largest = std::max(largest, bending[static_cast<Eigen::Index>(d)]);
-      }
-    }
-    const double unit = largest > 0.0 ? largest : 1.0; // divide: 1 / DBL_MAX is denormal
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numUnknowns, numAnchors);
-    const auto values = [&](const auto& add)
-    {
-      for (size_t d = 0; d < duals.size(); ++d)
-      {
-        const DualEdge& e = duals[d];
-        const int f0 = e.face[0], f1 = e.face[1];
-        if (!active(f0) || !active(f1))
-        {
-          continue;
-        }
-        const int i0 = unknownOf(f0), i1 = unknownOf(f1);
-        const double w = bending[static_cast<Eigen::Index>(d)] / unit;
-        if (i0 >= 0 && i1 >= 0)
-        {
-          add(i0, i0, w);
-          add(i1, i1, w);
-          add(std::max(i0, i1), std::min(i0, i1), -w);
-        }
-        else if (i0 >= 0)
-        {
-          add(i0, i0, w);
-          rhs(i0, anchorOfFace[f1]) += w;
-        }
-        else if (i1 >= 0)
-        {
-          add(i1, i1, w);
-          rhs(i1, anchorOfFace[f0]) += w;
-        }
-      }
-    };
-    SparseMatrix L = assemble_lower(numUnknowns, pairs, values);
+    Eigen::MatrixXd rhs;
+    const SparseMatrix L = weight_laplacian(
+      duals, bendings[static_cast<size_t>(c)], anchorOfFace, numAnchors, activeFace, unknown, numUnknowns, rhs);
     if (aborted(fraction(0.2)))
     {
       report.aborted = true;
@@ -231,24 +302,13 @@ Report blend_weights(int numFaces,
       report.aborted = true;
       return report.fail("aborted");
     }
-    Eigen::MatrixXd x = rhs;
-    solver.solve(x);
-    // One step of iterative refinement. With uniform stiffness the Laplacian's entries are
-    // small integers, which an LDL^T factorization happens to treat more exactly than the LL^T
-    // one of the solver (measured on a 60k-face torus: 1e-11 against 1e-13 from the exact
-    // weights); one step gives back more than the difference (5e-14) for one more
-    // back-substitution.
-    rhs -= L.selfadjointView<Eigen::Lower>() * x;
-    solver.solve(rhs);
-    rhs += x;
-    L = SparseMatrix();
+    const Eigen::MatrixXd x = refined_solve(solver, L, std::move(rhs));
     Weights& Wc = fieldW[static_cast<size_t>(c)];
     for (int f = 0; f < numFaces; ++f)
     {
-      const int i = freeIndex[f];
-      if (i >= 0 && unknown[i] >= 0)
+      if (unknown[f] >= 0)
       {
-        Wc.row(f) = rhs.row(unknown[i]);
+        Wc.row(f) = x.row(unknown[f]);
       }
     }
   }
