@@ -199,8 +199,232 @@ Eigen::Vector3d Transport(const Eigen::Vector3d& u, Eigen::Vector3d from, const 
 
 namespace
 {
-/// The sweep; sourceEdges holds the edges (a < b, as a * #V + b) along which the source is a
-/// line (the edges of source faces); other pairs of source points are two point sources.
+/// The index of face f's point other than a and b, or -1 if it repeats one of them.
+int third_point(const Faces& F, int f, int a, int b)
+{
+  int w = -1;
+  for (int j = 0; j < 3; ++j)
+  {
+    if (F(f, j) != a && F(f, j) != b)
+    {
+      w = F(f, j);
+    }
+  }
+  return w;
+}
+
+/// One fast-marching sweep: points accepted in order of distance, each acceptance relaxing the
+/// other points of its faces. sourceEdges holds the edges (a < b, as a * #V + b) along which
+/// the source is a line (the edges of source faces); other pairs of source points are two
+/// point sources.
+class FastMarch
+{
+public:
+  /// D: #V, all infinite; the sweep writes the distances into it.
+  FastMarch(const Points& V, const Faces& F, const std::unordered_set<long long>& sourceEdges, Eigen::VectorXd& D)
+    : V(V)
+    , F(F)
+    , SourceEdges(sourceEdges)
+    , D(D)
+    , Incident(F, V.rows())
+    , Accepted(static_cast<size_t>(V.rows()), 0)
+    , Near(static_cast<size_t>(V.rows()))
+  {
+  }
+
+  /// Sweeps from sources (valid point indices) up to maxDistance; false if progress aborted.
+  bool run(const std::vector<int>& sources, double maxDistance, const ProgressFunction& progress);
+
+private:
+  /// Lowers target's tentative distance (and queues it) by the paths across face f from v,
+  /// which was just accepted.
+  void relax(int v, int f, int target);
+  /// Lowers best by the paths through the triangle (v, w, target), v and w accepted.
+  void through_triangle(int v, int w, int target, double& best);
+  /// Lowers best by the straight lines from the point sources of v and w that reach target
+  /// across the edge vw in the unfolded triangles (a common source placed from its two
+  /// distances, each one's own carried over by unfolding its direction), and keeps them in
+  /// target's list. Whether any did.
+  bool point_sources_through(int v, int w, int target, const Eigen::Vector3d& normal, double& best);
+  /// Whether x's distance is that of its nearest point source (a circular front).
+  bool explained(int x) const
+  {
+    return this->Near[x][0].origin >= 0 && this->Near[x][0].distance <= this->D[x] * (1.0 + 1e-9);
+  }
+
+  const Points& V;
+  const Faces& F;
+  const std::unordered_set<long long>& SourceEdges;
+  Eigen::VectorXd& D;
+  const PointFaces Incident;
+  std::vector<char> Accepted;
+  // Point sources: around convex corners of the source the fronts are circular and the planar
+  // update is only first order. Every point keeps the nearest few source points reached by a
+  // straight line (unfolded), with their distances, so each update can try the corners of
+  // both accepted neighbours: a staircase boundary (a patch of faces) has many corners, and
+  // the nearest one is often not the nearest of either neighbour.
+  std::vector<std::array<PointSource, NumPointSources>> Near;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> Heap; // lazy deletion
+  EdgeFrame Frame;
+};
+
+bool FastMarch::run(const std::vector<int>& sources, double maxDistance, const ProgressFunction& progress)
+{
+  const Eigen::Index n = this->V.rows();
+  for (int s : sources)
+  {
+    this->D[s] = 0.0;
+    this->Near[s][0] = PointSource{ s, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero() };
+    this->Heap.emplace(0.0, s);
+  }
+  const Eigen::Index interval = std::max<Eigen::Index>(1, n / 50);
+  Eigen::Index numAccepted = 0;
+  while (!this->Heap.empty())
+  {
+    const auto [dv, v] = this->Heap.top();
+    this->Heap.pop();
+    if (this->Accepted[v] || dv > this->D[v])
+    {
+      continue;
+    }
+    if (dv > maxDistance)
+    {
+      break;
+    }
+    this->Accepted[v] = 1;
+    if (++numAccepted % interval == 0 && progress && !progress(static_cast<double>(numAccepted) / n))
+    {
+      return false;
+    }
+    for (int k = this->Incident.start[v]; k < this->Incident.start[v + 1]; ++k)
+    {
+      const int f = this->Incident.faces[k];
+      for (int c = 0; c < 3; ++c)
+      {
+        if (!this->Accepted[this->F(f, c)])
+        {
+          this->relax(v, f, this->F(f, c));
+        }
+      }
+    }
+  }
+  // Tentative values of points never accepted are upper bounds beyond maxDistance.
+  for (Eigen::Index p = 0; p < n; ++p)
+  {
+    if (!this->Accepted[p])
+    {
+      this->D[p] = Infinity;
+    }
+  }
+  if (progress)
+  {
+    progress(1.0);
+  }
+  return true;
+}
+
+void FastMarch::relax(int v, int f, int target)
+{
+  const Eigen::Vector3d Pv = this->V.row(v).transpose(), Pt = this->V.row(target).transpose();
+  double best = this->D[v] + (Pt - Pv).norm();
+  if (this->D[v] == 0.0) // a straight edge from a source point
+  {
+    const Eigen::Vector3d e = (this->V.row(this->F(f, 1)) - this->V.row(this->F(f, 0)))
+                                .cross(this->V.row(this->F(f, 2)) - this->V.row(this->F(f, 0)));
+    Insert(this->Near[target],
+      PointSource{
+        v, best, (Pv - Pt).normalized(), e.norm() > 0 ? Eigen::Vector3d(e.normalized()) : Eigen::Vector3d::UnitZ() });
+  }
+  const int w = third_point(this->F, f, v, target);
+  if (w >= 0 && this->Accepted[w])
+  {
+    this->through_triangle(v, w, target, best);
+  }
+  if (best < this->D[target])
+  {
+    this->D[target] = best;
+    this->Heap.emplace(best, target);
+  }
+}
+
+void FastMarch::through_triangle(int v, int w, int target, double& best)
+{
+  const Eigen::Vector3d Pv = this->V.row(v).transpose(), Pw = this->V.row(w).transpose(),
+                        Pt = this->V.row(target).transpose();
+  Eigen::Vector3d normal = (Pw - Pv).cross(Pt - Pv);
+  if (!(normal.norm() > 0.0 && this->Frame.Set(Pv, Pw, Pt)))
+  {
+    return;
+  }
+  normal.normalize();
+  // A plane wave through two values is only right if both lie on it: from a source edge (a
+  // line), or from fronts of line sources. Where both values come from point sources, or one
+  // is a source point off a source edge, the plane cuts the corner between two circles and
+  // underestimates: point sources only, then.
+  const double dv = this->D[v], dw = this->D[w];
+  const bool lineSource =
+    dv == 0.0 && dw == 0.0 &&
+    this->SourceEdges.count(std::min(v, w) * static_cast<long long>(this->V.rows()) + std::max(v, w)) > 0;
+  const double planar = TriangleUpdate(Pv, Pw, Pt, dv, dw);
+  const bool seed = dv == 0.0 || dw == 0.0;
+  const bool planarFront = lineSource || (!seed && !(this->explained(v) && this->explained(w)));
+  const bool found = this->point_sources_through(v, w, target, normal, best);
+  if (planarFront || !found)
+  {
+    best = std::min(best, planar);
+  }
+}
+
+bool FastMarch::point_sources_through(int v, int w, int target, const Eigen::Vector3d& normal, double& best)
+{
+  const EdgeFrame& frame = this->Frame;
+  const Eigen::Vector3d Pt = this->V.row(target).transpose();
+  bool found = false;
+  const auto consider = [&](double sx, double sy, int o)
+  {
+    const double d = frame.Through(sx, sy);
+    if (d == d) // not NaN
+    {
+      found = true;
+      best = std::min(best, d);
+      Insert(this->Near[target], PointSource{ o, d, (frame.Point(sx, sy) - Pt).normalized(), normal });
+    }
+  };
+  for (const PointSource& a : this->Near[v])
+  {
+    if (a.origin < 0)
+    {
+      break;
+    }
+    for (const PointSource& b : this->Near[w])
+    {
+      if (b.origin == a.origin) // a common source, placed by unfolding
+      {
+        const double sx = (a.distance * a.distance - b.distance * b.distance + frame.L * frame.L) / (2.0 * frame.L);
+        const double h2 = a.distance * a.distance - sx * sx;
+        if (h2 > -1e-12 * frame.L * frame.L)
+        {
+          consider(sx, -std::sqrt(std::max(h2, 0.0)), a.origin);
+        }
+      }
+    }
+  }
+  for (const int x : { v, w })
+  {
+    for (const PointSource& a : this->Near[x])
+    {
+      if (a.origin < 0)
+      {
+        break;
+      }
+      const Eigen::Vector3d S = this->V.row(x).transpose() + a.distance * Transport(a.direction, a.plane, normal);
+      consider((S - frame.A).dot(frame.x), (S - frame.A).dot(frame.y), a.origin);
+    }
+  }
+  return found;
+}
+
 Report Sweep(const Points& V,
   const Faces& F,
   const std::vector<int>& sources,
@@ -220,165 +444,14 @@ Report Sweep(const Points& V,
         "source point " + std::to_string(s) + " is not a point of the mesh (it has " + std::to_string(n) + " points)");
     }
   }
-  const PointFaces incident(F, n);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap; // lazy deletion
-  std::vector<char> accepted(static_cast<size_t>(n), 0);
-  // Point sources: around convex corners of the source the fronts are circular and the planar
-  // update is only first order. Every point keeps the nearest few source points reached by a
-  // straight line (unfolded), with their distances, so each update can try the corners of
-  // both accepted neighbours: a staircase boundary (a patch of faces) has many corners, and
-  // the nearest one is often not the nearest of either neighbour.
-  std::vector<std::array<PointSource, NumPointSources>> near(static_cast<size_t>(n));
-  for (int s : sources)
+  FastMarch march(V, F, sourceEdges, D);
+  if (!march.run(sources, maxDistance, progress))
   {
-    D[s] = 0.0;
-    near[s][0] = PointSource{ s, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero() };
-    heap.emplace(0.0, s);
-  }
-  const Eigen::Index interval = std::max<Eigen::Index>(1, n / 50);
-  Eigen::Index numAccepted = 0;
-  EdgeFrame frame;
-  while (!heap.empty())
-  {
-    const auto [dv, v] = heap.top();
-    heap.pop();
-    if (accepted[v] || dv > D[v])
-    {
-      continue;
-    }
-    if (dv > maxDistance)
-    {
-      break;
-    }
-    accepted[v] = 1;
-    if (++numAccepted % interval == 0 && progress && !progress(static_cast<double>(numAccepted) / n))
-    {
-      report.aborted = true;
-      return report.fail("aborted");
-    }
-    const Eigen::Vector3d Pv = V.row(v).transpose();
-    for (int k = incident.start[v]; k < incident.start[v + 1]; ++k)
-    {
-      const int f = incident.faces[k];
-      for (int c = 0; c < 3; ++c)
-      {
-        const int target = F(f, c);
-        if (accepted[target])
-        {
-          continue;
-        }
-        int w = -1; // the face's third point
-        for (int j = 0; j < 3; ++j)
-        {
-          if (F(f, j) != v && F(f, j) != target)
-          {
-            w = F(f, j);
-          }
-        }
-        const Eigen::Vector3d Pt = V.row(target).transpose();
-        double best = D[v] + (Pt - Pv).norm();
-        auto& list = near[target];
-        if (D[v] == 0.0) // a straight edge from a source point
-        {
-          const Eigen::Vector3d e = (V.row(F(f, 1)) - V.row(F(f, 0))).cross(V.row(F(f, 2)) - V.row(F(f, 0)));
-          Insert(list,
-            PointSource{ v,
-              best,
-              (Pv - Pt).normalized(),
-              e.norm() > 0 ? Eigen::Vector3d(e.normalized()) : Eigen::Vector3d::UnitZ() });
-        }
-        if (w >= 0 && accepted[w])
-        {
-          const Eigen::Vector3d Pw = V.row(w).transpose();
-          Eigen::Vector3d normal = (Pw - Pv).cross(Pt - Pv);
-          if (normal.norm() > 0.0 && frame.Set(Pv, Pw, Pt))
-          {
-            normal.normalize();
-            // A plane wave through two values is only right if both lie on it: from a source
-            // edge (a line), or from fronts of line sources. Where both values come from point
-            // sources, or one is a source point off a source edge, the plane cuts the corner
-            // between two circles and underestimates: point sources only, then.
-            const auto explained = [&](int x)
-            { return near[x][0].origin >= 0 && near[x][0].distance <= D[x] * (1.0 + 1e-9); };
-            const bool lineSource = D[v] == 0.0 && D[w] == 0.0 &&
-                                    sourceEdges.count(std::min(v, w) * static_cast<long long>(n) + std::max(v, w)) > 0;
-            const double planar = TriangleUpdate(Pv, Pw, Pt, D[v], D[w]);
-            const bool seed = D[v] == 0.0 || D[w] == 0.0;
-            const bool planarFront = lineSource || (!seed && !(explained(v) && explained(w)));
-            bool found = false;
-            const auto consider = [&](double sx, double sy, int o)
-            {
-              const double d = frame.Through(sx, sy);
-              if (d == d) // not NaN
-              {
-                found = true;
-                best = std::min(best, d);
-                Insert(list, PointSource{ o, d, (frame.Point(sx, sy) - Pt).normalized(), normal });
-              }
-            };
-            for (const PointSource& a : near[v])
-            {
-              if (a.origin < 0)
-              {
-                break;
-              }
-              for (const PointSource& b : near[w])
-              {
-                if (b.origin == a.origin) // a common source, placed by unfolding
-                {
-                  const double sx =
-                    (a.distance * a.distance - b.distance * b.distance + frame.L * frame.L) / (2.0 * frame.L);
-                  const double h2 = a.distance * a.distance - sx * sx;
-                  if (h2 > -1e-12 * frame.L * frame.L)
-                  {
-                    consider(sx, -std::sqrt(std::max(h2, 0.0)), a.origin);
-                  }
-                }
-              }
-            }
-            for (const int x : { v, w })
-            {
-              for (const PointSource& a : near[x])
-              {
-                if (a.origin < 0)
-                {
-                  break;
-                }
-                // each neighbour's own sources, carried over by unfolding its direction
-                const Eigen::Vector3d S = V.row(x).transpose() + a.distance * Transport(a.direction, a.plane, normal);
-                consider((S - frame.A).dot(frame.x), (S - frame.A).dot(frame.y), a.origin);
-              }
-            }
-            if (planarFront || !found)
-            {
-              best = std::min(best, planar);
-            }
-          }
-        }
-        if (best < D[target])
-        {
-          D[target] = best;
-          heap.emplace(best, target);
-        }
-      }
-    }
-  }
-  // Tentative values of points never accepted are upper bounds beyond maxDistance.
-  for (Eigen::Index p = 0; p < n; ++p)
-  {
-    if (!accepted[p])
-    {
-      D[p] = Infinity;
-    }
-  }
-  if (progress)
-  {
-    progress(1.0);
+    report.aborted = true;
+    return report.fail("aborted");
   }
   return report;
 }
-
 } // namespace
 
 Report surface_distance(const Points& V,
