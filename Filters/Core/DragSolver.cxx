@@ -125,7 +125,7 @@ void DragSolver::precompute(const MaterialDeformer& deformer)
   this->Slot.assign(m, -1);
   for (int f = 0; f < m; ++f)
   {
-    if ((P.region.empty() || P.region[f]) && !degenerate[f])
+    if (P.active(f) && !degenerate[f])
     {
       this->Slot[f] = static_cast<int>(this->Face.size());
       this->Face.push_back(f);

@@ -248,7 +248,7 @@ bool anchor_is_active(const DeformProblem& P, int a)
 {
   for (Eigen::Index f = 0; f < P.anchorOfFace.size(); ++f)
   {
-    if (P.anchorOfFace[f] == a && (P.region.empty() || P.region[f]))
+    if (P.anchorOfFace[f] == a && P.active(static_cast<int>(f)))
     {
       return true;
     }

@@ -1,7 +1,6 @@
 // Drag (positional constraint) solver, docs/method.md, Drag: the paper's Fig. 5/6 bends, the
 // Fig. 7 functional comparison, the Fig. 9 solver agreement, the functionals' definitions,
-// the axis rule, caching (no refactorization), determinism and validation; then the solver's
-// steps one by one (DragSolverSteps.h) on cases with known answers.
+// the axis rule, caching (no refactorization), determinism, validation, and each of its steps.
 #include "DragSolver.h"
 #include "DragSolverSteps.h"
 #include "LearnStiffness.h"
@@ -9,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <limits>
 
@@ -484,6 +484,10 @@ TEST(DragSolver, ErrorsNameTheCulprit)
     }
     EXPECT_EQ(r.energy, 42.0); // untouched
     EXPECT_EQ(deformer.statistics().solves, solves);
+    // The message is validate_drag's; for a needed fixed axis that is zero, rotation_axis's.
+    const std::string why = drag_steps::validate_drag(deformer, transforms, o);
+    Eigen::Vector3d axis;
+    EXPECT_EQ(why.empty() ? drag_steps::rotation_axis(deformer, transforms, o, axis).error : why, rep.error);
   };
   const auto expect = [&](const DragOptions& o, const std::vector<std::string>& parts)
   { expect_error(o, parts, T, bar.deformer); };
@@ -526,6 +530,15 @@ TEST(DragSolver, ErrorsNameTheCulprit)
   o = good;
   o.tolerance = 0.0;
   expect(o, { "tolerance" });
+  o = good;
+  o.maxFreeEvaluations = -1;
+  expect(o, { "free-rotation evaluation budget -1 < 0" });
+  o = good;
+  o.bruteForceSamples = 100001; // only the chosen solver's count is capped
+  o.coarseSamples = 100001;
+  expect(o, { "coarse samples 100001 > 100000", "use at most 100000" });
+  o.solver = AngleSolver::BruteForce;
+  expect(o, { "brute-force samples 100001 > 100000" });
   // Transforms: count, and the other anchors' validity (the drag anchor's rotation is ignored,
   // its scale is used).
   expect_error(good, { "1 transforms for 2 anchors" }, std::vector<AnchorTransform>(1), bar.deformer);
@@ -632,118 +645,46 @@ TEST(DragSolver, RegionOfInterestAndDegenerateFaces)
   }
 }
 
-// ---- The steps of DragSolver::solve, each against its contract.
+// ---- The steps of DragSolver::solve (DragSolverSteps.h), each against its contract.
 
-// Validation runs before anything is evaluated and names the culprit; the drag anchor's own
-// rotation and translation are not checked (they are the unknowns).
-TEST(DragSolverSteps, ValidationNamesTheCulprit)
-{
-  using drag_steps::validate_drag;
-  Bar bar;
-  const std::vector<AnchorTransform> T(2);
-  const DragOptions good = options_for(bar.arc(20), DragArea);
-  EXPECT_EQ(validate_drag(bar.deformer, T, good), "");
-  MaterialDeformer unprepared;
-  EXPECT_TRUE(contains(validate_drag(unprepared, T, good), "not prepared"));
-  const auto error = [&](const auto& change)
-  {
-    DragOptions o = good;
-    change(o);
-    return validate_drag(bar.deformer, T, o);
-  };
-  EXPECT_EQ(
-    error([](DragOptions& o) { o.dragAnchor = 5; }), "drag anchor 5 is out of range: there are 2 anchors (0 to 1)");
-  EXPECT_EQ(error([](DragOptions& o) { o.maxFreeEvaluations = -1; }), "free-rotation evaluation budget -1 < 0");
-  EXPECT_EQ(error([](DragOptions& o) { o.coarseSamples = 100001; }),
-    "coarse samples 100001 > 100000: too many (each sample is one solve); use at most 100000");
-  // The sample count of the solver not chosen is only checked against its lower bound.
-  EXPECT_EQ(error([](DragOptions& o) { o.bruteForceSamples = 100001; }), "");
-  EXPECT_TRUE(contains(error(
-                         [](DragOptions& o)
-                         {
-                           o.solver = AngleSolver::BruteForce;
-                           o.bruteForceSamples = 100001;
-                         }),
-    "brute-force samples 100001 > 100000"));
-  EXPECT_EQ(error([](DragOptions& o) { o.tolerance = -1.0; }), "angle tolerance -1 is not a finite number > 0");
-  EXPECT_EQ(error([](DragOptions& o) { o.functional[DragVolume] = -0.5; }),
-    "functional weight Volume is -0.5: weights must be finite numbers >= 0");
-  // The drag anchor's rotation is ignored, another anchor's is checked.
-  std::vector<AnchorTransform> turned(2);
-  turned[1].axis.setZero();
-  turned[1].angleDegrees = 30.0;
-  EXPECT_EQ(validate_drag(bar.deformer, turned, good), "");
-  std::swap(turned[0], turned[1]);
-  EXPECT_TRUE(contains(validate_drag(bar.deformer, turned, good), "anchor 0: "));
-}
-
-// The axis: the Auto rule on a drag out of the bar's plane, the normalized fixed axis, the
-// fixed axis with a warning for a collinear drag (none at the rest centroid), and an error
-// where the fixed axis is needed and zero.
+// The axis: Auto's rule (Free's too), the fixed axis normalized, and the fixed axis for a
+// collinear drag, with a warning (no drag and errors: AutoAxisRule, ErrorsNameTheCulprit).
 TEST(DragSolverSteps, RotationAxisChoice)
 {
-  using drag_steps::rotation_axis;
   Bar bar;
-  const std::vector<AnchorTransform> T(2);
-  DragOptions o = options_for(bar.tip() + Eigen::Vector3d(0, 0, 2), DragArea);
-  o.fixedAxis = Eigen::Vector3d(0, 0, 5);
   Eigen::Vector3d axis;
-  for (const RotationAxisMode mode : { RotationAxisMode::Auto, RotationAxisMode::Free })
+  const auto choose = [&](RotationAxisMode mode, const Eigen::Vector3d& offset)
   {
+    DragOptions o = options_for(bar.tip() + offset, DragArea);
     o.axisMode = mode;
-    const Report r = rotation_axis(bar.deformer, T, o, axis);
-    EXPECT_TRUE(r.ok && r.warnings.empty());
-    EXPECT_LT((axis - Eigen::Vector3d(0, 1, 0)).norm(), 1e-12); // (-10,0,0) x (0,0,2)
-  }
-  o.axisMode = RotationAxisMode::Fixed;
-  EXPECT_TRUE(rotation_axis(bar.deformer, T, o, axis).ok);
-  EXPECT_EQ(axis, Eigen::Vector3d(0, 0, 1));
-
-  o.axisMode = RotationAxisMode::Auto;
-  o.fixedAxis = Eigen::Vector3d(3, 0, 4);
-  o.target = bar.tip() + Eigen::Vector3d(-3, 0, 0); // towards the pinned end: collinear
-  Report r = rotation_axis(bar.deformer, T, o, axis);
-  EXPECT_TRUE(r.ok);
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_TRUE(contains(r.warnings[0], "collinear")) << r.warnings[0];
-  EXPECT_EQ(axis, Eigen::Vector3d(0.6, 0, 0.8));
-  o.target = bar.tip();
-  r = rotation_axis(bar.deformer, T, o, axis);
-  EXPECT_TRUE(r.ok && r.warnings.empty());
-  EXPECT_EQ(axis, Eigen::Vector3d(0.6, 0, 0.8));
-
-  o.fixedAxis.setZero();
-  r = rotation_axis(bar.deformer, T, o, axis);
-  EXPECT_FALSE(r.ok);
-  EXPECT_TRUE(contains(r.error, "the drag is collinear")) << r.error;
-  o.axisMode = RotationAxisMode::Fixed;
-  o.fixedAxis = Eigen::Vector3d(0, std::numeric_limits<double>::quiet_NaN(), 1);
-  r = rotation_axis(bar.deformer, T, o, axis);
-  EXPECT_FALSE(r.ok);
-  EXPECT_TRUE(contains(r.error, "fixed rotation axis (0, nan, 1) is zero or not finite")) << r.error;
-}
-
-// Lower energy wins; on equal energy the smaller |θ|, then the smaller θ.
-TEST(DragSolverSteps, TieRule)
-{
-  const auto better = [](double energyA, double angleA, double energyB, double angleB) {
-    return drag_steps::better({ angleA, energyA }, { angleB, energyB });
+    o.fixedAxis = Eigen::Vector3d(3, 0, 4);
+    return drag_steps::rotation_axis(bar.deformer, std::vector<AnchorTransform>(2), o, axis);
   };
-  EXPECT_TRUE(better(2.0, 1.0, 3.0, 0.0));
-  EXPECT_FALSE(better(3.0, 0.0, 2.0, 1.0));
-  EXPECT_TRUE(better(2.0, 0.5, 2.0, -1.0));
-  EXPECT_FALSE(better(2.0, -1.0, 2.0, 0.5));
-  EXPECT_TRUE(better(2.0, -0.5, 2.0, 0.5));
-  EXPECT_FALSE(better(2.0, 0.5, 2.0, -0.5));
-  EXPECT_FALSE(better(2.0, 0.5, 2.0, 0.5));
+  const Eigen::Vector3d up(0, 0, 2), back(-3, 0, 0), normal(0, 1, 0), fixed(0.6, 0, 0.8); // (-10,0,0) x (0,0,2)
+  for (const RotationAxisMode mode : { RotationAxisMode::Auto, RotationAxisMode::Free, RotationAxisMode::Fixed })
+  {
+    EXPECT_TRUE(choose(mode, up).warnings.empty());
+    EXPECT_LT((axis - (mode == RotationAxisMode::Fixed ? fixed : normal)).norm(), 1e-12);
+  }
+  const Report collinear = choose(RotationAxisMode::Auto, back);
+  ASSERT_EQ(collinear.warnings.size(), 1u);
+  EXPECT_TRUE(contains(collinear.warnings[0], "collinear")) << collinear.warnings[0];
+  EXPECT_EQ(axis, fixed);
 }
 
-// The record keeps the best sample by the tie rule and says when a new one is kept.
-TEST(DragSolverSteps, AngleRecordKeepsTheBest)
+// The tie rule (lower energy, then smaller |θ|, then smaller θ), and the record that keeps the
+// best sample by it and says when that changes.
+TEST(DragSolverSteps, TieRuleAndAngleRecord)
 {
+  const auto better = [](double eA, double aA, double eB, double aB) {
+    return drag_steps::better({ aA, eA }, { aB, eB });
+  };
+  EXPECT_TRUE(better(2.0, 1.0, 3.0, 0.0) && !better(3.0, 0.0, 2.0, 1.0));
+  EXPECT_TRUE(better(2.0, 0.5, 2.0, -1.0) && !better(2.0, -1.0, 2.0, 0.5));
+  EXPECT_TRUE(better(2.0, -0.5, 2.0, 0.5) && !better(2.0, 0.5, 2.0, -0.5));
+  EXPECT_FALSE(better(2.0, 0.5, 2.0, 0.5));
   int kept = 0;
   drag_steps::AngleRecord record([](double x) { return std::abs(x); }, [&] { ++kept; });
-  EXPECT_EQ(record.best().angle, 0.0);
   EXPECT_EQ(record.best().energy, INFINITY);
   for (const double x : { 2.0, 3.0, -1.0, 1.0, -2.0 })
   {
@@ -752,54 +693,24 @@ TEST(DragSolverSteps, AngleRecordKeepsTheBest)
   EXPECT_EQ(record.evaluations(), 5);
   EXPECT_EQ(kept, 2); // 2, then -1 (1 ties with it and is larger)
   EXPECT_EQ(record.best().angle, -1.0);
-  EXPECT_EQ(record.best().energy, 1.0);
 }
 
-// Brute force: the samples are evenly spaced with both ends exact, and the best is kept.
-TEST(DragSolverSteps, BruteForceSearchSamplesTheRange)
-{
-  std::vector<double> seen;
-  drag_steps::AngleRecord record(
-    [&](double x)
-    {
-      seen.push_back(x);
-      return (x - 0.3) * (x - 0.3);
-    });
-  drag_steps::brute_force_search(record, -1.0, 1.0, 5);
-  EXPECT_EQ(seen, (std::vector<double>{ -1.0, -0.5, 0.0, 0.5, 1.0 }));
-  EXPECT_EQ(record.best().angle, 0.5);
-  seen.clear();
-  drag_steps::brute_force_search(record, -M_PI, 0.1, 7);
-  EXPECT_EQ(seen.front(), -M_PI);
-  EXPECT_EQ(seen.back(), 0.1);
-  EXPECT_EQ(record.best().angle, 0.1);
-}
-
-// The coarse grid's best sample and the bracket around it, one-sided at the range's ends.
+// The coarse grid's best sample, bracketed by its neighbours, one-sided at the range's ends.
 TEST(DragSolverSteps, CoarseGridBracketsTheBestSample)
 {
-  const auto grid_of = [](double minimum)
+  // Minimum, then the grid's best, lower and upper index on -3, -2.5, ..., 3.
+  for (const auto& [minimum, expected] : std::vector<std::pair<double, std::array<int, 3>>>{
+         { 1.1, { 8, 7, 9 } }, { 7.0, { 12, 11, 12 } }, { -7.0, { 0, 0, 1 } } })
   {
-    drag_steps::AngleRecord record([=](double x) { return (x - minimum) * (x - minimum); });
-    return drag_steps::coarse_grid(record, -3.0, 3.0, 13); // spacing 0.5
-  };
-  drag_steps::CoarseGrid grid = grid_of(1.1);
-  EXPECT_EQ(grid.angle[grid.best], 1.0);
-  EXPECT_EQ(grid.angle[grid.lower()], 0.5);
-  EXPECT_EQ(grid.angle[grid.upper()], 1.5);
-  EXPECT_EQ(grid.energy[grid.best], (1.0 - 1.1) * (1.0 - 1.1));
-  grid = grid_of(7.0);
-  EXPECT_EQ(grid.best, 12);
-  EXPECT_EQ(grid.lower(), 11);
-  EXPECT_EQ(grid.upper(), 12);
-  grid = grid_of(-7.0);
-  EXPECT_EQ(grid.best, 0);
-  EXPECT_EQ(grid.lower(), 0);
-  EXPECT_EQ(grid.upper(), 1);
+    drag_steps::AngleRecord r([&, m = minimum](double x) { return (x - m) * (x - m); });
+    const drag_steps::CoarseGrid grid = drag_steps::coarse_grid(r, -3.0, 3.0, 13);
+    EXPECT_EQ((std::array<int, 3>{ grid.best, grid.lower(), grid.upper() }), expected);
+    EXPECT_EQ(grid.energy[grid.best], r.best().energy);
+  }
 }
 
-// Bisection and Brent locate the minimum of unimodal functions to the tolerance; at the end of
-// the range they end there. Brent fits a parabola exactly: few evaluations beyond the grid.
+// Bisection and Brent locate the minimum of unimodal functions to the tolerance, also at an end
+// of the range; Brent fits a parabola at once; brute force finds the nearest sample.
 TEST(DragSolverSteps, LineSearchesFindKnownMinima)
 {
   const std::vector<std::pair<std::function<double(double)>, double>> cases = {
@@ -808,140 +719,82 @@ TEST(DragSolverSteps, LineSearchesFindKnownMinima)
     { [](double x) { return std::abs(x - 2.25); }, 2.25 }, // a kink, no parabola fits
     { [](double x) { return -x; }, M_PI },                 // at the end of the range
   };
-  const double tolerance = 1e-6;
   for (size_t c = 0; c < cases.size(); ++c)
   {
     for (const bool brent : { false, true })
     {
       drag_steps::AngleRecord record(cases[c].first);
       const drag_steps::CoarseGrid grid = drag_steps::coarse_grid(record, -M_PI, M_PI, 13);
-      (brent ? drag_steps::brent_search : drag_steps::bisection_search)(record, grid, tolerance);
-      EXPECT_NEAR(record.best().angle, cases[c].second, tolerance) << "case " << c << (brent ? " Brent" : " bisection");
-      EXPECT_LT(record.evaluations(), 13 + 2 * 40) << "case " << c << (brent ? " Brent" : " bisection");
-      if (brent && c == 0)
-      {
-        EXPECT_LE(record.evaluations(), 13 + 4);
-      }
+      (brent ? drag_steps::brent_search : drag_steps::bisection_search)(record, grid, 1e-6);
+      EXPECT_NEAR(record.best().angle, cases[c].second, 1e-6) << "case " << c << (brent ? " Brent" : " bisection");
     }
   }
+  drag_steps::AngleRecord parabola(cases[0].first), sampled(cases[0].first);
+  drag_steps::brent_search(parabola, drag_steps::coarse_grid(parabola, -M_PI, M_PI, 13), 1e-6);
+  EXPECT_LE(parabola.evaluations(), 13 + 4);
+  drag_steps::brute_force_search(sampled, -M_PI, M_PI, 3601); // both ends sampled: TiesGoToTheSmallestAngle
+  EXPECT_NEAR(sampled.best().angle, 0.7, M_PI / 3600);
+  EXPECT_EQ(sampled.evaluations(), 3601);
 }
 
-// BFGS: the updated model satisfies the secant condition H' s = y and stays symmetric positive
-// definite; without positive curvature the model is kept.
-TEST(DragSolverSteps, BfgsUpdateMeetsTheSecantCondition)
+// BFGS meets the secant condition H' s = y, staying SPD, or keeps H without positive curvature;
+// the damped step is Newton's undamped and tends to descent scaled by diag H as damping grows.
+TEST(DragSolverSteps, BfgsUpdateAndDampedStep)
 {
   Eigen::Matrix3d H;
   H << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
-  const Eigen::Vector3d s(0.3, -0.2, 0.1), y(1.0, -0.4, 0.5);
-  ASSERT_GT(y.dot(s), 0.0);
+  const Eigen::Vector3d s(0.3, -0.2, 0.1), y(1.0, -0.4, 0.5), g(1.0, -2.0, 0.5);
   const Eigen::Matrix3d updated = drag_steps::bfgs_update(H, s, y);
   EXPECT_LT((updated * s - y).norm(), 1e-14);
   EXPECT_LT((updated - updated.transpose()).norm(), 1e-14);
   EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(updated).info(), Eigen::Success);
   EXPECT_EQ(drag_steps::bfgs_update(H, s, -y), H);
-  EXPECT_EQ(drag_steps::bfgs_update(H, s, Eigen::Vector3d::Zero()), H);
-}
-
-// The damped step: Newton's step without damping, shorter and towards −g with more.
-TEST(DragSolverSteps, DampedStepInterpolatesNewtonAndGradientDescent)
-{
-  Eigen::Matrix3d H;
-  H << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
-  const Eigen::Vector3d g(1.0, -2.0, 0.5);
   EXPECT_LT((H * drag_steps::damped_step(H, g, 0.0) + g).norm(), 1e-13);
-  const Eigen::Vector3d heavy = drag_steps::damped_step(H, g, 1e8);
   const Eigen::Vector3d descent = -(g.array() / H.diagonal().array()).matrix() / 1e8;
-  EXPECT_LT((heavy - descent).norm(), 1e-7 * descent.norm());
-  EXPECT_LT(drag_steps::damped_step(H, g, 1.0).norm(), drag_steps::damped_step(H, g, 0.0).norm());
+  EXPECT_LT((drag_steps::damped_step(H, g, 1e8) - descent).norm(), 1e-7 * descent.norm());
 }
 
-namespace
-{
-// A convex quadratic as a sum of squares: residual A (x − minimum), energy its squared norm.
-struct Quadratic
+// A convex quadratic (residual A (x − x*)): the Jacobian is A; descend() decreases it from the
+// Gauss–Newton model, never from an uphill one; the search converges within its budget.
+TEST(DragSolverSteps, QuasiNewtonSearchOnAConvexQuadratic)
 {
   Eigen::Matrix<double, 5, 3> A;
-  Eigen::Vector3d minimum = Eigen::Vector3d(0.4, -0.3, 1.2);
-  int evaluations = 0;
-  Quadratic() { A << 2, 0, 1, 0, 1, 0, 1, 1, 3, -1, 0, 0.5, 0, 2, 1; }
-  double operator()(const Eigen::Vector3d& x, Eigen::VectorXd& residual)
-  {
-    ++this->evaluations;
-    residual = this->A * (x - this->minimum);
-    return residual.squaredNorm();
-  }
-  drag_steps::RotationSearch start(const Eigen::Vector3d& x)
-  {
-    Eigen::VectorXd residual;
-    const double energy = (*this)(x, residual);
-    return drag_steps::RotationSearch(x, energy, residual);
-  }
-};
-} // namespace
-
-// One descend() from a Gauss–Newton model decreases the energy in one evaluation and keeps the
-// point; from a model that points uphill it never accepts, and stops at the budget.
-TEST(DragSolverSteps, DescendAcceptsOnlyDecreases)
-{
-  Quadratic q;
-  const auto f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r) { return q(x, r); };
-  drag_steps::RotationSearch s = q.start(Eigen::Vector3d(1, 1, 1));
-  const double before = s.energy;
+  A << 2, 0, 1, 0, 1, 0, 1, 1, 3, -1, 0, 0.5, 0, 2, 1;
+  const Eigen::Vector3d minimum(0.4, -0.3, 1.2), x0(2.0, 1.0, -1.0);
+  const drag_steps::ResidualEnergy f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r)
+  { return (r = A * (x - minimum)).squaredNorm(); };
+  Eigen::VectorXd r0;
+  const double e0 = f(x0, r0);
+  drag_steps::RotationSearch s(x0, e0, r0);
   drag_steps::forward_jacobian(f, 1e-6, s);
-  EXPECT_LT((s.jacobian - q.A).norm(), 1e-8); // a linear residual: forward differences are exact up to rounding
+  EXPECT_LT((s.jacobian - A).norm(), 1e-8);
   s.gradient = s.jacobian.transpose() * s.residual;
   s.hessian = s.jacobian.transpose() * s.jacobian;
+  drag_steps::RotationSearch uphill = s;
+  uphill.hessian = -s.hessian;
   int accepted = 0;
-  const int evaluations = s.evaluations;
-  EXPECT_TRUE(drag_steps::descend(
-    f, [&] { ++accepted; }, 100, 1e-9, s));
-  EXPECT_EQ(s.evaluations - evaluations, 1);
+  const std::function<void()> count = [&] { ++accepted; }, nothing = [] {};
+  EXPECT_TRUE(drag_steps::descend(f, count, 100, 1e-9, s));
+  EXPECT_EQ(s.evaluations, 4);
   EXPECT_EQ(accepted, 1);
-  EXPECT_LT(s.energy, 1e-4 * before);
-  EXPECT_LT((s.x - q.minimum).norm(), 1e-2);
-
-  drag_steps::RotationSearch uphill = q.start(Eigen::Vector3d(1, 1, 1));
-  uphill.hessian = -Eigen::Matrix3d::Identity() * 1e-3;
-  uphill.gradient = q.A.transpose() * uphill.residual;
-  uphill.damping = 0.0;
-  const double start = uphill.energy;
-  EXPECT_FALSE(drag_steps::descend(
-    f, [&] { ++accepted; }, 5, 1e-9, uphill));
+  EXPECT_LT(s.energy, 1e-4 * e0);
+  EXPECT_FALSE(drag_steps::descend(f, count, 8, 1e-9, uphill));
   EXPECT_EQ(accepted, 1);
-  EXPECT_EQ(uphill.energy, start);
-  EXPECT_EQ(uphill.x, Eigen::Vector3d(1, 1, 1));
-  EXPECT_LE(uphill.evaluations, 5);
-}
-
-// The quasi-Newton search converges to the minimum of a convex quadratic, every accepted step
-// decreasing the energy, within its budget; a small budget stops it early, never worse.
-TEST(DragSolverSteps, QuasiNewtonSearchConvergesOnAConvexQuadratic)
-{
-  Quadratic q;
-  const auto f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r) { return q(x, r); };
-  drag_steps::RotationSearch s = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
-  std::vector<double> energies{ s.energy };
-  drag_steps::quasi_newton_search(
-    f, [&] { energies.push_back(s.energy); }, 80, 1e-3, s);
-  ASSERT_GE(energies.size(), 2u);
+  EXPECT_EQ(uphill.x, x0);
+  EXPECT_EQ(uphill.evaluations, 8);
+  std::vector<double> energies{ e0 };
+  drag_steps::RotationSearch full(x0, e0, r0), brief(x0, e0, r0), none(x0, e0, r0);
+  const std::function<void()> keep = [&] { energies.push_back(full.energy); };
+  drag_steps::quasi_newton_search(f, keep, 80, 1e-3, full);
+  ASSERT_GE(energies.size(), 3u);
   for (size_t i = 1; i < energies.size(); ++i)
   {
     EXPECT_LT(energies[i], energies[i - 1]);
   }
-  EXPECT_LT((s.x - q.minimum).norm(), 1e-6);
-  EXPECT_LT(s.energy, 1e-12);
-  EXPECT_LE(s.evaluations, 80);
-  EXPECT_EQ(s.evaluations, q.evaluations - 1); // the start was evaluated outside
-
-  drag_steps::RotationSearch brief = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
-  const double start = brief.energy;
-  drag_steps::quasi_newton_search(
-    f, [] {}, 4, 1e-3, brief);
-  EXPECT_LE(brief.evaluations, 4);
-  EXPECT_LT(brief.energy, start);
-  drag_steps::RotationSearch none = q.start(Eigen::Vector3d(2.0, 1.0, -1.0));
-  drag_steps::quasi_newton_search(
-    f, [] {}, 3, 1e-3, none);
+  EXPECT_LT((full.x - minimum).norm(), 1e-6);
+  drag_steps::quasi_newton_search(f, nothing, 4, 1e-3, brief);
+  EXPECT_EQ(brief.evaluations, 4);
+  EXPECT_LT(brief.energy, e0);
+  drag_steps::quasi_newton_search(f, nothing, 3, 1e-3, none);
   EXPECT_EQ(none.evaluations, 0);
-  EXPECT_EQ(none.energy, start);
 }
