@@ -3,13 +3,16 @@ add_library(MaterialDeformCore STATIC
   Attachment.cxx
   BlendWeights.cxx
   DragSolver.cxx
+  DragSolverSteps.cxx
   DualGraph.cxx
   Girth.cxx
   IdenticalPoints.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
   Paint.cxx
+  PositionSystem.cxx
   PrincipalAxes.cxx
+  ProblemValidation.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx

@@ -1,12 +1,14 @@
 // Drag (positional constraint) solver, docs/method.md, Drag: the paper's Fig. 5/6 bends, the
 // Fig. 7 functional comparison, the Fig. 9 solver agreement, the functionals' definitions,
-// the axis rule, caching (no refactorization), determinism and validation.
+// the axis rule, caching (no refactorization), determinism, validation, and each of its steps.
 #include "DragSolver.h"
+#include "DragSolverSteps.h"
 #include "LearnStiffness.h"
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <limits>
 
@@ -482,6 +484,10 @@ TEST(DragSolver, ErrorsNameTheCulprit)
     }
     EXPECT_EQ(r.energy, 42.0); // untouched
     EXPECT_EQ(deformer.statistics().solves, solves);
+    // The message is validate_drag's; for a needed fixed axis that is zero, rotation_axis's.
+    const std::string why = drag_steps::validate_drag(deformer, transforms, o);
+    Eigen::Vector3d axis;
+    EXPECT_EQ(why.empty() ? drag_steps::rotation_axis(deformer, transforms, o, axis).error : why, rep.error);
   };
   const auto expect = [&](const DragOptions& o, const std::vector<std::string>& parts)
   { expect_error(o, parts, T, bar.deformer); };
@@ -524,6 +530,15 @@ TEST(DragSolver, ErrorsNameTheCulprit)
   o = good;
   o.tolerance = 0.0;
   expect(o, { "tolerance" });
+  o = good;
+  o.maxFreeEvaluations = -1;
+  expect(o, { "free-rotation evaluation budget -1 < 0" });
+  o = good;
+  o.bruteForceSamples = 100001; // only the chosen solver's count is capped
+  o.coarseSamples = 100001;
+  expect(o, { "coarse samples 100001 > 100000", "use at most 100000" });
+  o.solver = AngleSolver::BruteForce;
+  expect(o, { "brute-force samples 100001 > 100000" });
   // Transforms: count, and the other anchors' validity (the drag anchor's rotation is ignored,
   // its scale is used).
   expect_error(good, { "1 transforms for 2 anchors" }, std::vector<AnchorTransform>(1), bar.deformer);
@@ -628,4 +643,158 @@ TEST(DragSolver, RegionOfInterestAndDegenerateFaces)
     EXPECT_TRUE(std::isfinite(a.result.energy)) << drag_term_name(t);
     EXPECT_TRUE(a.result.positions.allFinite()) << drag_term_name(t);
   }
+}
+
+// ---- The steps of DragSolver::solve (DragSolverSteps.h), each against its contract.
+
+// The axis: Auto's rule (Free's too), the fixed axis normalized, and the fixed axis for a
+// collinear drag, with a warning (no drag and errors: AutoAxisRule, ErrorsNameTheCulprit).
+TEST(DragSolverSteps, RotationAxisChoice)
+{
+  Bar bar;
+  Eigen::Vector3d axis;
+  const auto choose = [&](RotationAxisMode mode, const Eigen::Vector3d& offset)
+  {
+    DragOptions o = options_for(bar.tip() + offset, DragArea);
+    o.axisMode = mode;
+    o.fixedAxis = Eigen::Vector3d(3, 0, 4);
+    return drag_steps::rotation_axis(bar.deformer, std::vector<AnchorTransform>(2), o, axis);
+  };
+  const Eigen::Vector3d up(0, 0, 2), back(-3, 0, 0), normal(0, 1, 0), fixed(0.6, 0, 0.8); // (-10,0,0) x (0,0,2)
+  for (const RotationAxisMode mode : { RotationAxisMode::Auto, RotationAxisMode::Free, RotationAxisMode::Fixed })
+  {
+    EXPECT_TRUE(choose(mode, up).warnings.empty());
+    EXPECT_LT((axis - (mode == RotationAxisMode::Fixed ? fixed : normal)).norm(), 1e-12);
+  }
+  const Report collinear = choose(RotationAxisMode::Auto, back);
+  ASSERT_EQ(collinear.warnings.size(), 1u);
+  EXPECT_TRUE(contains(collinear.warnings[0], "collinear")) << collinear.warnings[0];
+  EXPECT_EQ(axis, fixed);
+}
+
+// The tie rule (lower energy, then smaller |θ|, then smaller θ), and the record that keeps the
+// best sample by it and says when that changes.
+TEST(DragSolverSteps, TieRuleAndAngleRecord)
+{
+  const auto better = [](double eA, double aA, double eB, double aB) {
+    return drag_steps::better({ aA, eA }, { aB, eB });
+  };
+  EXPECT_TRUE(better(2.0, 1.0, 3.0, 0.0) && !better(3.0, 0.0, 2.0, 1.0));
+  EXPECT_TRUE(better(2.0, 0.5, 2.0, -1.0) && !better(2.0, -1.0, 2.0, 0.5));
+  EXPECT_TRUE(better(2.0, -0.5, 2.0, 0.5) && !better(2.0, 0.5, 2.0, -0.5));
+  EXPECT_FALSE(better(2.0, 0.5, 2.0, 0.5));
+  int kept = 0;
+  drag_steps::AngleRecord record([](double x) { return std::abs(x); }, [&] { ++kept; });
+  EXPECT_EQ(record.best().energy, INFINITY);
+  for (const double x : { 2.0, 3.0, -1.0, 1.0, -2.0 })
+  {
+    record(x);
+  }
+  EXPECT_EQ(record.evaluations(), 5);
+  EXPECT_EQ(kept, 2); // 2, then -1 (1 ties with it and is larger)
+  EXPECT_EQ(record.best().angle, -1.0);
+}
+
+// The coarse grid's best sample, bracketed by its neighbours, one-sided at the range's ends.
+TEST(DragSolverSteps, CoarseGridBracketsTheBestSample)
+{
+  // Minimum, then the grid's best, lower and upper index on -3, -2.5, ..., 3.
+  for (const auto& [minimum, expected] : std::vector<std::pair<double, std::array<int, 3>>>{
+         { 1.1, { 8, 7, 9 } }, { 7.0, { 12, 11, 12 } }, { -7.0, { 0, 0, 1 } } })
+  {
+    drag_steps::AngleRecord r([&, m = minimum](double x) { return (x - m) * (x - m); });
+    const drag_steps::CoarseGrid grid = drag_steps::coarse_grid(r, -3.0, 3.0, 13);
+    EXPECT_EQ((std::array<int, 3>{ grid.best, grid.lower(), grid.upper() }), expected);
+    EXPECT_EQ(grid.energy[grid.best], r.best().energy);
+  }
+}
+
+// Bisection and Brent locate the minimum of unimodal functions to the tolerance, also at an end
+// of the range; Brent fits a parabola at once; brute force finds the nearest sample.
+TEST(DragSolverSteps, LineSearchesFindKnownMinima)
+{
+  const std::vector<std::pair<std::function<double(double)>, double>> cases = {
+    { [](double x) { return (x - 0.7) * (x - 0.7) + 1.0; }, 0.7 },
+    { [](double x) { return std::cosh(x + 1.234); }, -1.234 },
+    { [](double x) { return std::abs(x - 2.25); }, 2.25 }, // a kink, no parabola fits
+    { [](double x) { return -x; }, M_PI },                 // at the end of the range
+  };
+  for (size_t c = 0; c < cases.size(); ++c)
+  {
+    for (const bool brent : { false, true })
+    {
+      drag_steps::AngleRecord record(cases[c].first);
+      const drag_steps::CoarseGrid grid = drag_steps::coarse_grid(record, -M_PI, M_PI, 13);
+      (brent ? drag_steps::brent_search : drag_steps::bisection_search)(record, grid, 1e-6);
+      EXPECT_NEAR(record.best().angle, cases[c].second, 1e-6) << "case " << c << (brent ? " Brent" : " bisection");
+    }
+  }
+  drag_steps::AngleRecord parabola(cases[0].first), sampled(cases[0].first);
+  drag_steps::brent_search(parabola, drag_steps::coarse_grid(parabola, -M_PI, M_PI, 13), 1e-6);
+  EXPECT_LE(parabola.evaluations(), 13 + 4);
+  drag_steps::brute_force_search(sampled, -M_PI, M_PI, 3601); // both ends sampled: TiesGoToTheSmallestAngle
+  EXPECT_NEAR(sampled.best().angle, 0.7, M_PI / 3600);
+  EXPECT_EQ(sampled.evaluations(), 3601);
+}
+
+// BFGS meets the secant condition H' s = y, staying SPD, or keeps H without positive curvature;
+// the damped step is Newton's undamped and tends to descent scaled by diag H as damping grows.
+TEST(DragSolverSteps, BfgsUpdateAndDampedStep)
+{
+  Eigen::Matrix3d H;
+  H << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
+  const Eigen::Vector3d s(0.3, -0.2, 0.1), y(1.0, -0.4, 0.5), g(1.0, -2.0, 0.5);
+  const Eigen::Matrix3d updated = drag_steps::bfgs_update(H, s, y);
+  EXPECT_LT((updated * s - y).norm(), 1e-14);
+  EXPECT_LT((updated - updated.transpose()).norm(), 1e-14);
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(updated).info(), Eigen::Success);
+  EXPECT_EQ(drag_steps::bfgs_update(H, s, -y), H);
+  EXPECT_LT((H * drag_steps::damped_step(H, g, 0.0) + g).norm(), 1e-13);
+  const Eigen::Vector3d descent = -(g.array() / H.diagonal().array()).matrix() / 1e8;
+  EXPECT_LT((drag_steps::damped_step(H, g, 1e8) - descent).norm(), 1e-7 * descent.norm());
+}
+
+// A convex quadratic (residual A (x − x*)): the Jacobian is A; descend() decreases it from the
+// Gauss–Newton model, never from an uphill one; the search converges within its budget.
+TEST(DragSolverSteps, QuasiNewtonSearchOnAConvexQuadratic)
+{
+  Eigen::Matrix<double, 5, 3> A;
+  A << 2, 0, 1, 0, 1, 0, 1, 1, 3, -1, 0, 0.5, 0, 2, 1;
+  const Eigen::Vector3d minimum(0.4, -0.3, 1.2), x0(2.0, 1.0, -1.0);
+  const drag_steps::ResidualEnergy f = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r)
+  { return (r = A * (x - minimum)).squaredNorm(); };
+  Eigen::VectorXd r0;
+  const double e0 = f(x0, r0);
+  drag_steps::RotationSearch s(x0, e0, r0);
+  drag_steps::forward_jacobian(f, 1e-6, s);
+  EXPECT_LT((s.jacobian - A).norm(), 1e-8);
+  s.gradient = s.jacobian.transpose() * s.residual;
+  s.hessian = s.jacobian.transpose() * s.jacobian;
+  drag_steps::RotationSearch uphill = s;
+  uphill.hessian = -s.hessian;
+  int accepted = 0;
+  const std::function<void()> count = [&] { ++accepted; }, nothing = [] {};
+  EXPECT_TRUE(drag_steps::descend(f, count, 100, 1e-9, s));
+  EXPECT_EQ(s.evaluations, 4);
+  EXPECT_EQ(accepted, 1);
+  EXPECT_LT(s.energy, 1e-4 * e0);
+  EXPECT_FALSE(drag_steps::descend(f, count, 8, 1e-9, uphill));
+  EXPECT_EQ(accepted, 1);
+  EXPECT_EQ(uphill.x, x0);
+  EXPECT_EQ(uphill.evaluations, 8);
+  std::vector<double> energies{ e0 };
+  drag_steps::RotationSearch full(x0, e0, r0), brief(x0, e0, r0), none(x0, e0, r0);
+  const std::function<void()> keep = [&] { energies.push_back(full.energy); };
+  drag_steps::quasi_newton_search(f, keep, 80, 1e-3, full);
+  ASSERT_GE(energies.size(), 3u);
+  for (size_t i = 1; i < energies.size(); ++i)
+  {
+    EXPECT_LT(energies[i], energies[i - 1]);
+  }
+  EXPECT_LT((full.x - minimum).norm(), 1e-6);
+  drag_steps::quasi_newton_search(f, nothing, 4, 1e-3, brief);
+  EXPECT_EQ(brief.evaluations, 4);
+  EXPECT_LT(brief.energy, e0);
+  drag_steps::quasi_newton_search(f, nothing, 3, 1e-3, none);
+  EXPECT_EQ(none.evaluations, 0);
 }
