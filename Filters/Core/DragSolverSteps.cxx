@@ -1,10 +1,11 @@
 #include "DragSolverSteps.h"
 
+#include "Messages.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <utility>
 
 namespace mdcore
@@ -13,16 +14,6 @@ namespace drag_steps
 {
 namespace
 {
-// Ten digits: the drag's messages quote options and targets, where round-trip digits are noise.
-template<typename... Parts>
-std::string cat(const Parts&... parts)
-{
-  std::ostringstream s;
-  s.precision(10);
-  (s << ... << parts);
-  return s.str();
-}
-
 std::string vec(const Eigen::Vector3d& v)
 {
   return cat("(", v.x(), ", ", v.y(), ", ", v.z(), ")");
