@@ -53,26 +53,20 @@ std::string Sentence(std::string text)
   return text;
 }
 
-/// The triangles of a mesh (all its polys, in cell order), or an error naming the first cell
-/// that is not a triangle. cellOffset is the id of the first poly (vertices and lines first).
-bool Triangles(vtkPolyData* mesh,
-  const std::string& what,
-  mdcore::Faces& faces,
-  vtkIdType& cellOffset,
-  std::string& error)
+/// Why `mesh` is not all triangles (a strip, or a poly of another size, naming its cell), or
+/// empty if it is.
+std::string NotTriangles(vtkPolyData* mesh, const std::string& what)
 {
-  cellOffset = mesh->GetNumberOfVerts() + mesh->GetNumberOfLines();
+  const vtkIdType cellOffset = mesh->GetNumberOfVerts() + mesh->GetNumberOfLines();
   if (mesh->GetNumberOfStrips() > 0)
   {
-    error = mdcore::cat(what,
+    return mdcore::cat(what,
       ": cell ",
       cellOffset + mesh->GetNumberOfPolys(),
       " is a triangle strip; LearnStiffness needs triangles (apply Triangulate first).");
-    return false;
   }
   vtkCellArray* polys = mesh->GetPolys();
-  const vtkIdType m = polys->GetNumberOfCells();
-  if (m > 0 && polys->IsHomogeneous() != 3)
+  if (polys->GetNumberOfCells() > 0 && polys->IsHomogeneous() != 3)
   {
     const auto it = vtk::TakeSmartPointer(polys->NewIterator());
     vtkIdType id = cellOffset;
@@ -83,59 +77,117 @@ bool Triangles(vtkPolyData* mesh,
       it->GetCurrentCell(npts, pts);
       if (npts != 3)
       {
-        error = mdcore::cat(
+        return mdcore::cat(
           what, ": cell ", id, " has ", npts, " points; LearnStiffness needs triangles (apply Triangulate first).");
-        return false;
       }
     }
   }
-  faces.resize(m, 3);
-  const auto copy = [&](const auto* ids)
-  {
-    for (vtkIdType f = 0; f < m; ++f)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        faces(f, c) = static_cast<int>(ids[3 * f + c]);
-      }
-    }
-  };
-  if (m == 0)
-  {
-    return true;
-  }
-  if (polys->IsStorage64Bit())
-  {
-    copy(polys->GetConnectivityArray64()->GetPointer(0));
-  }
-  else
-  {
-    copy(polys->GetConnectivityArray32()->GetPointer(0));
-  }
-  return true;
+  return {};
 }
 
-mdcore::Points PointsOf(vtkPolyData* mesh)
+/// Why a pose's triangles (`faces`, its first poly is cell `offset`) are not the reference's
+/// (`reference`, from cell `referenceOffset`), or empty if they are.
+std::string TriangleMismatch(const std::string& name,
+  const mdcore::Faces& faces,
+  vtkIdType offset,
+  const mdcore::Faces& reference,
+  vtkIdType referenceOffset)
 {
-  const vtkIdType n = mesh->GetNumberOfPoints();
-  mdcore::Points P(n, 3);
-  if (n == 0)
+  if (faces.rows() != reference.rows())
   {
-    return P;
+    return mdcore::cat(name,
+      " has ",
+      faces.rows(),
+      " triangles; the reference has ",
+      reference.rows(),
+      ": poses need the reference's triangles.");
   }
-  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(mesh->GetPoints()->GetData()))
+  for (Eigen::Index f = 0; f < faces.rows(); ++f)
   {
-    P = Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
-  }
-  else
-  {
-    vtkDataArray* data = mesh->GetPoints()->GetData();
-    for (vtkIdType p = 0; p < n; ++p)
+    if (faces.row(f) != reference.row(f))
     {
-      data->GetTuple(p, P.row(p).data());
+      return mdcore::cat(name,
+        ": cell ",
+        offset + f,
+        " is the triangle (",
+        faces(f, 0),
+        ", ",
+        faces(f, 1),
+        ", ",
+        faces(f, 2),
+        "), the reference's cell ",
+        referenceOffset + f,
+        " is (",
+        reference(f, 0),
+        ", ",
+        reference(f, 1),
+        ", ",
+        reference(f, 2),
+        "): poses need the reference's triangles.");
     }
   }
-  return P;
+  return {};
+}
+
+/// The name of pose `index` in messages: its connection, or its time step.
+std::string PoseName(vtkInformationVector* poses, int steps, int index)
+{
+  if (steps == 0)
+  {
+    return mdcore::cat("Pose ", index);
+  }
+  const double t = poses->GetInformationObject(0)->Get(SDDP::TIME_STEPS())[index];
+  return mdcore::cat("Pose at time ", t, " (step ", index + 1, " of ", steps, ")");
+}
+
+/// Every (welded) mesh edge of `faces` once, as (smaller point, larger point), sorted.
+std::vector<std::pair<int, int>> MeshEdges(const mdcore::Faces& faces)
+{
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<size_t>(faces.rows()) * 3);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const int a = faces(f, c), b = faces(f, (c + 1) % 3);
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+/// Lines, one per edge (a pair of point ids).
+vtkSmartPointer<vtkCellArray> Lines(const std::vector<std::pair<int, int>>& edges)
+{
+  const vtkIdType count = static_cast<vtkIdType>(edges.size());
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfTuples(count * 2);
+  vtkNew<vtkIdTypeArray> offsets;
+  offsets->SetNumberOfTuples(count + 1);
+  for (vtkIdType e = 0; e < count; ++e)
+  {
+    connectivity->SetValue(2 * e, edges[e].first);
+    connectivity->SetValue(2 * e + 1, edges[e].second);
+    offsets->SetValue(e, 2 * e);
+  }
+  offsets->SetValue(count, 2 * count);
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  lines->SetData(offsets, connectivity);
+  return lines;
+}
+
+/// Clears the data objects of every output port.
+void ClearOutputs(vtkInformationVector* outputVector)
+{
+  for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
+  {
+    if (vtkDataObject* out = outputVector->GetInformationObject(port)->Get(vtkDataObject::DATA_OBJECT()))
+    {
+      out->Initialize();
+    }
+  }
 }
 
 /// A cell array from per-triangle values: row f goes to cell cellOfTriangle[f].
@@ -160,6 +212,8 @@ vtkSmartPointer<vtkDoubleArray> CellArray(const char* name,
   return a;
 }
 
+/// The per-axis bending arrays (Anisotropic).
+const char* const AxisNames[3] = { "BendingStiffnessX", "BendingStiffnessY", "BendingStiffnessZ" };
 } // namespace
 
 struct vtkLearnStiffness::Internals
@@ -233,13 +287,7 @@ vtkTypeBool vtkLearnStiffness::ProcessRequest(vtkInformation* request,
     this->PassRequested = false;
     this->CurrentTimeIndex = 0;
     this->NumberOfPosesLearned = 0;
-    for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
-    {
-      if (vtkDataObject* out = outputVector->GetInformationObject(port)->Get(vtkDataObject::DATA_OBJECT()))
-      {
-        out->Initialize();
-      }
-    }
+    ClearOutputs(outputVector);
     ContinuationAccess::Stop(this->GetExecutive());
     return 1;
   }
@@ -268,13 +316,7 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
   {
     // A new execution: drop the previous result now, so that a pose source failing upstream
     // (RequestData is then not called) leaves no stale fields behind.
-    for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
-    {
-      if (vtkDataObject* out = outputVector->GetInformationObject(port)->Get(vtkDataObject::DATA_OBJECT()))
-      {
-        out->Initialize();
-      }
-    }
+    ClearOutputs(outputVector);
   }
   // The learned fields are global (percentile, max). With a parallel controller every rank keeps
   // its own piece and rank 0 learns on the gathered mesh (RequestData). Without one, a request
@@ -298,204 +340,267 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
   return 1;
 }
 
+/// One RequestData call: its request, inputs and outputs, and what its steps found.
+struct vtkLearnStiffness::Pass
+{
+  vtkInformation* request = nullptr;
+  vtkPolyData* reference = nullptr;
+  vtkInformationVector* poses = nullptr; ///< input port 1
+  vtkPolyData* output = nullptr;         ///< port 0: the reference with the learned arrays
+  vtkPolyData* edges = nullptr;          ///< port 1: the mesh edges
+  int steps = 0;                         ///< time steps of the one pose connection, 0: a pose per connection
+  int connections = 0;
+  mdcore::Points rest;              ///< every point of the reference (the learner gets them all)
+  mdcore::LearnedStiffness learned; ///< once every pose is in
+  bool aborted = false;             ///< a step stopped on abort (not on an error)
+};
+
 int vtkLearnStiffness::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  Internals& I = *this->Internal;
-  if (vtkMaterialDeformParallel::IsParallel(this->Controller) && !I.serialPass)
+  if (vtkMaterialDeformParallel::IsParallel(this->Controller) && !this->Internal->serialPass)
   {
-    // MPI: gather the pieces, learn on rank 0 (this function, serially), scatter the fields.
-    this->PassRequested = false;
-    const auto serial = [this, &I](vtkInformation* r, vtkInformationVector** in, vtkInformationVector* out)
-    {
-      I.serialPass = true;
-      const int result = this->RequestData(r, in, out);
-      I.serialPass = false;
-      return result;
-    };
-    return I.parallel.Execute(this,
-      this->Controller,
-      request,
-      inputVector,
-      outputVector,
-      serial,
-      { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
+    return this->RequestDataParallel(request, inputVector, outputVector);
   }
-  vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  vtkPolyData* edges = vtkPolyData::GetData(outputVector, 1);
-  const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
-  const int connections = inputVector[1]->GetNumberOfInformationObjects();
-  const bool firstPass = steps == 0 || this->CurrentTimeIndex == 0;
-  // Ends a temporal sequence (or a plain execution): no output unless `ok`.
+  Pass pass;
+  pass.request = request;
+  pass.reference = vtkPolyData::GetData(inputVector[0], 0);
+  pass.poses = inputVector[1];
+  pass.output = vtkPolyData::GetData(outputVector, 0);
+  pass.edges = vtkPolyData::GetData(outputVector, 1);
+  pass.steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
+  pass.connections = inputVector[1]->GetNumberOfInformationObjects();
   this->PassRequested = false;
-  const auto stop = [&](bool ok)
+  if (vtkMaterialDeformDetail::IsLaterPiece(outputVector))
   {
-    request->Remove(SDDP::CONTINUE_EXECUTING());
-    this->CurrentTimeIndex = 0;
-    this->InSequence = false;
-    if (!ok)
-    {
-      output->Initialize();
-      edges->Initialize();
-      this->NumberOfPosesLearned = 0;
-    }
-  };
-  const auto fail = [&](const std::string& message)
+    return this->VisitStepsOnly(pass);
+  }
+  const bool firstPass = pass.steps == 0 || this->CurrentTimeIndex == 0;
+  if ((firstPass && !this->ReadReference(pass)) || !this->ReadPoses(pass))
   {
-    vtkErrorMacro(<< message);
-    stop(false);
+    return pass.aborted ? 1 : 0; // an abort hands downstream an empty output
+  }
+  if (this->ContinueSequence(pass))
+  {
+    return 1; // the next time step comes in the next pass
+  }
+  if (!this->FinishLearning(pass))
+  {
     return 0;
-  };
-  const auto aborted = [&]()
-  {
-    stop(false);
-    return 1; // the executive hands downstream an empty output
-  };
+  }
+  this->WriteEdges(pass, this->WriteOutput(pass));
+  this->UpdateProgress(1.0);
+  return 1;
+}
 
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  if (outInfo->Has(SDDP::UPDATE_PIECE_NUMBER()) && outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()) > 0)
+int vtkLearnStiffness::RequestDataParallel(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  // MPI: gather the pieces, learn on rank 0 (RequestData, serially), scatter the fields.
+  Internals& I = *this->Internal;
+  this->PassRequested = false;
+  const auto serial = [this, &I](vtkInformation* r, vtkInformationVector** in, vtkInformationVector* out)
   {
-    // Not rank 0 of a parallel run: visit the same steps (upstream may be collective), output
-    // nothing; rank 0 holds the result, like the OBJ reader's output.
-    if (steps > 0 && ++this->CurrentTimeIndex < steps)
-    {
-      request->Set(SDDP::CONTINUE_EXECUTING(), 1);
-      this->InSequence = true;
-      return 1;
-    }
-    stop(true);
-    output->Initialize();
-    edges->Initialize();
+    I.serialPass = true;
+    const int result = this->RequestData(r, in, out);
+    I.serialPass = false;
+    return result;
+  };
+  return I.parallel.Execute(this,
+    this->Controller,
+    request,
+    inputVector,
+    outputVector,
+    serial,
+    { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
+}
+
+int vtkLearnStiffness::VisitStepsOnly(Pass& pass)
+{
+  // Not rank 0 of a parallel run: visit the same steps (upstream may be collective), output
+  // nothing; rank 0 holds the result, like the OBJ reader's output.
+  if (this->ContinueSequence(pass))
+  {
     return 1;
   }
+  this->EndSequence(pass, true);
+  pass.output->Initialize();
+  pass.edges->Initialize();
+  return 1;
+}
 
-  if (firstPass)
+bool vtkLearnStiffness::ContinueSequence(Pass& pass)
+{
+  if (pass.steps > 0 && ++this->CurrentTimeIndex < pass.steps)
   {
-    output->Initialize();
-    edges->Initialize();
-    this->UpdateProgress(0.0);
-    if (!reference || reference->GetNumberOfPoints() == 0 || reference->GetNumberOfCells() == 0)
-    {
-      return fail(mdcore::cat("The reference mesh (Input) is empty (",
+    pass.request->Set(SDDP::CONTINUE_EXECUTING(), 1);
+    this->InSequence = true;
+    return true;
+  }
+  return false;
+}
+
+void vtkLearnStiffness::EndSequence(Pass& pass, bool ok)
+{
+  pass.request->Remove(SDDP::CONTINUE_EXECUTING());
+  this->CurrentTimeIndex = 0;
+  this->InSequence = false;
+  if (!ok)
+  {
+    pass.output->Initialize();
+    pass.edges->Initialize();
+    this->NumberOfPosesLearned = 0;
+  }
+}
+
+bool vtkLearnStiffness::Fail(Pass& pass, const std::string& message)
+{
+  vtkErrorMacro(<< message);
+  this->EndSequence(pass, false);
+  return false;
+}
+
+bool vtkLearnStiffness::ReadReference(Pass& pass)
+{
+  Internals& I = *this->Internal;
+  vtkPolyData* reference = pass.reference;
+  pass.output->Initialize();
+  pass.edges->Initialize();
+  this->UpdateProgress(0.0);
+  if (!reference || reference->GetNumberOfPoints() == 0 || reference->GetNumberOfCells() == 0)
+  {
+    return this->Fail(pass,
+      mdcore::cat("The reference mesh (Input) is empty (",
         reference ? reference->GetNumberOfPoints() : 0,
         " points, ",
         reference ? reference->GetNumberOfCells() : 0,
         " cells): LearnStiffness needs triangles."));
-    }
-    std::string error;
-    if (!Triangles(reference, "The reference mesh", I.faces, I.cellOffset, error))
-    {
-      return fail(error);
-    }
-    if (I.faces.rows() == 0)
-    {
-      return fail(mdcore::cat("The reference mesh has no triangles (",
+  }
+  if (const std::string error = NotTriangles(reference, "The reference mesh"); !error.empty())
+  {
+    return this->Fail(pass, error);
+  }
+  I.tris = vtkMaterialDeformDetail::Triangulate(reference); // in point ids: an identity welding
+  I.faces = I.tris.faces;
+  I.cellOffset = reference->GetNumberOfVerts() + reference->GetNumberOfLines();
+  if (I.faces.rows() == 0)
+  {
+    return this->Fail(pass,
+      mdcore::cat("The reference mesh has no triangles (",
         reference->GetNumberOfVerts(),
         " vertices, ",
         reference->GetNumberOfLines(),
         " lines): nothing to learn."));
-    }
-    if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
-    {
-      return fail(mdcore::cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
-    }
-    if (connections == 0)
-    {
-      return fail("No poses: connect at least one pose to the Poses input (several connections, or one source with "
-                  "time steps).");
-    }
-    // Weld coincident points (the groups then hold for every pose). WeldPoints leaves a
-    // non-finite point or a triangle naming a missing point unwelded: the learner names it.
-    vtkMaterialDeformDetail::Triangulation& T = I.tris;
-    T = vtkMaterialDeformDetail::Triangulation();
-    T.faces = I.faces;
-    T.cellOfTriangle.resize(static_cast<size_t>(I.faces.rows()));
-    for (size_t f = 0; f < T.cellOfTriangle.size(); ++f)
-    {
-      T.cellOfTriangle[f] = I.cellOffset + static_cast<vtkIdType>(f);
-    }
-    vtkMaterialDeformDetail::WeldPoints(reference, this->MergePoints, this->MergeTolerance, T);
-    if (T.faces.rows() == 0)
-    {
-      return fail(mdcore::cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
+  }
+  if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
+  {
+    return this->Fail(
+      pass, mdcore::cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
+  }
+  if (pass.connections == 0)
+  {
+    return this->Fail(pass,
+      "No poses: connect at least one pose to the Poses input (several connections, or one source with time "
+      "steps).");
+  }
+  // Read while the welding is still the identity: every point (see Internals::learnFaces).
+  pass.rest = vtkMaterialDeformDetail::VertexPositions(reference->GetPoints(), I.tris.weld);
+  return this->WeldReference(pass) && this->BeginLearner(pass);
+}
+
+bool vtkLearnStiffness::WeldReference(Pass& pass)
+{
+  // Weld coincident points (the groups then hold for every pose). WeldPoints leaves a
+  // non-finite point or a triangle naming a missing point unwelded: the learner names it.
+  Internals& I = *this->Internal;
+  vtkMaterialDeformDetail::Triangulation& T = I.tris;
+  vtkMaterialDeformDetail::WeldPoints(pass.reference, this->MergePoints, this->MergeTolerance, T);
+  if (T.faces.rows() == 0)
+  {
+    return this->Fail(pass,
+      mdcore::cat("Every triangle of the reference has two corners within MergeTolerance of each other (",
         T.numCollapsed,
         " triangles): nothing to learn; lower MergeTolerance or turn MergePoints off."));
-    }
-    if (T.numCollapsed > 0)
+  }
+  if (T.numCollapsed > 0)
+  {
+    vtkWarningMacro(<< T.numCollapsed << " triangles of the reference have two corners merged by MergePoints (the "
+                    << "first is cell " << T.firstCollapsedCell
+                    << "): they are left out of the learning and get stiffness 1.");
+  }
+  if (T.weld.identity)
+  {
+    I.learnFaces = T.faces; // as read (the learner checks the point ids)
+    return true;
+  }
+  I.learnFaces.resize(T.faces.rows(), 3);
+  for (Eigen::Index f = 0; f < T.faces.rows(); ++f)
+  {
+    for (int c = 0; c < 3; ++c)
     {
-      vtkWarningMacro(<< T.numCollapsed << " triangles of the reference have two corners merged by MergePoints (the "
-                      << "first is cell " << T.firstCollapsedCell
-                      << "): they are left out of the learning and get stiffness 1.");
-    }
-    if (T.weld.identity)
-    {
-      I.learnFaces = T.faces; // as read (the learner checks the point ids)
-    }
-    else
-    {
-      I.learnFaces.resize(T.faces.rows(), 3);
-      for (Eigen::Index f = 0; f < T.faces.rows(); ++f)
-      {
-        for (int c = 0; c < 3; ++c)
-        {
-          I.learnFaces(f, c) = static_cast<int>(T.weld.firstPoint[T.faces(f, c)]);
-        }
-      }
-    }
-    mdcore::LearnOptions options;
-    options.percentile = this->Percentile;
-    options.epsilon = this->Epsilon;
-    options.anisotropic = this->Anisotropic;
-    if (std::string(vtkSMPTools::GetBackend()) != "Sequential")
-    {
-      options.parallelFor =
-        [](Eigen::Index n, Eigen::Index grain, const std::function<void(Eigen::Index, Eigen::Index)>& body)
-      { vtkSMPTools::For(0, n, grain, [&body](vtkIdType begin, vtkIdType end) { body(begin, end); }); };
-    }
-    const std::vector<long long> labels(T.cellOfTriangle.begin(), T.cellOfTriangle.end());
-    const mdcore::Report report = I.learner.begin(PointsOf(reference), I.learnFaces, options, labels);
-    if (!report.ok)
-    {
-      return fail(Sentence(report.error));
+      I.learnFaces(f, c) = static_cast<int>(T.weld.firstPoint[T.faces(f, c)]);
     }
   }
+  return true;
+}
 
-  // ---- the poses of this pass: one time step, or every connection
-  const int count = steps > 0 ? steps : connections;
-  std::vector<int> passPoses;
-  if (steps > 0)
+bool vtkLearnStiffness::BeginLearner(Pass& pass)
+{
+  Internals& I = *this->Internal;
+  mdcore::LearnOptions options;
+  options.percentile = this->Percentile;
+  options.epsilon = this->Epsilon;
+  options.anisotropic = this->Anisotropic;
+  if (std::string(vtkSMPTools::GetBackend()) != "Sequential")
   {
-    passPoses.push_back(this->CurrentTimeIndex);
+    options.parallelFor =
+      [](Eigen::Index n, Eigen::Index grain, const std::function<void(Eigen::Index, Eigen::Index)>& body)
+    { vtkSMPTools::For(0, n, grain, [&body](vtkIdType begin, vtkIdType end) { body(begin, end); }); };
   }
-  else
+  const std::vector<long long> labels(I.tris.cellOfTriangle.begin(), I.tris.cellOfTriangle.end());
+  const mdcore::Report report = I.learner.begin(pass.rest, I.learnFaces, options, labels);
+  if (!report.ok)
   {
-    for (int c = 0; c < connections; ++c)
+    return this->Fail(pass, Sentence(report.error));
+  }
+  return true;
+}
+
+bool vtkLearnStiffness::ReadPoses(Pass& pass)
+{
+  // One time step per pass, or every connection at once.
+  const int count = pass.steps > 0 ? pass.steps : pass.connections;
+  const int first = pass.steps > 0 ? this->CurrentTimeIndex : 0;
+  const int end = pass.steps > 0 ? this->CurrentTimeIndex + 1 : pass.connections;
+  for (int index = first; index < end; ++index)
+  {
+    if (!this->ReadPose(pass, index, count))
     {
-      passPoses.push_back(c);
+      return false;
     }
   }
-  for (int index : passPoses)
+  return true;
+}
+
+bool vtkLearnStiffness::ReadPose(Pass& pass, int index, int count)
+{
+  Internals& I = *this->Internal;
+  vtkPolyData* pose = vtkPolyData::GetData(pass.poses, pass.steps > 0 ? 0 : index);
+  const std::string name = PoseName(pass.poses, pass.steps, index);
+  if (!pose || pose->GetNumberOfPoints() == 0)
   {
-    vtkPolyData* pose = vtkPolyData::GetData(inputVector[1], steps > 0 ? 0 : index);
-    std::string name = mdcore::cat("Pose ", index);
-    if (steps > 0)
-    {
-      vtkInformation* info = inputVector[1]->GetInformationObject(0);
-      const double t = info->Get(SDDP::TIME_STEPS())[index];
-      name = mdcore::cat("Pose at time ", t, " (step ", index + 1, " of ", steps, ")");
-    }
-    if (!pose || pose->GetNumberOfPoints() == 0)
-    {
-      return fail(mdcore::cat(
+    return this->Fail(pass,
+      mdcore::cat(
         name, " did not load (", pose ? "no points" : "no poly data", "): check the file or source of that pose."));
-    }
-    const vtkIdType numPoints = reference->GetNumberOfPoints();
-    if (pose->GetNumberOfPoints() != numPoints)
-    {
-      const vtkIdType first = std::min(pose->GetNumberOfPoints(), numPoints);
-      return fail(mdcore::cat(name,
+  }
+  const vtkIdType numPoints = pass.reference->GetNumberOfPoints();
+  if (pose->GetNumberOfPoints() != numPoints)
+  {
+    const vtkIdType first = std::min(pose->GetNumberOfPoints(), numPoints);
+    return this->Fail(pass,
+      mdcore::cat(name,
         " has ",
         pose->GetNumberOfPoints(),
         " points; the reference has ",
@@ -504,139 +609,100 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
         first,
         pose->GetNumberOfPoints() < numPoints ? " is the first one missing" : " is the first extra one",
         "): poses need the reference's points and triangles."));
-    }
-    mdcore::Faces faces;
-    vtkIdType offset = 0;
-    std::string error;
-    if (!Triangles(pose, name, faces, offset, error))
-    {
-      return fail(error);
-    }
-    if (faces.rows() != I.faces.rows())
-    {
-      return fail(mdcore::cat(name,
-        " has ",
-        faces.rows(),
-        " triangles; the reference has ",
-        I.faces.rows(),
-        ": poses need the reference's triangles."));
-    }
-    for (Eigen::Index f = 0; f < faces.rows(); ++f)
-    {
-      if (faces.row(f) != I.faces.row(f))
-      {
-        return fail(mdcore::cat(name,
-          ": cell ",
-          offset + f,
-          " is the triangle (",
-          faces(f, 0),
-          ", ",
-          faces(f, 1),
-          ", ",
-          faces(f, 2),
-          "), the reference's cell ",
-          I.cellOffset + f,
-          " is (",
-          I.faces(f, 0),
-          ", ",
-          I.faces(f, 1),
-          ", ",
-          I.faces(f, 2),
-          "): poses need the reference's triangles."));
-      }
-    }
-    const double base = static_cast<double>(index) / count;
-    const mdcore::Report report = I.learner.add_pose(PointsOf(pose),
+  }
+  std::string error = NotTriangles(pose, name);
+  if (!error.empty())
+  {
+    return this->Fail(pass, error);
+  }
+  const vtkMaterialDeformDetail::Triangulation tris = vtkMaterialDeformDetail::Triangulate(pose); // identity welding
+  const vtkIdType offset = pose->GetNumberOfVerts() + pose->GetNumberOfLines();
+  error = TriangleMismatch(name, tris.faces, offset, I.faces, I.cellOffset);
+  if (!error.empty())
+  {
+    return this->Fail(pass, error);
+  }
+  const double base = static_cast<double>(index) / count;
+  const mdcore::Report report =
+    I.learner.add_pose(vtkMaterialDeformDetail::VertexPositions(pose->GetPoints(), tris.weld),
       name,
       [&](double f)
       {
         this->UpdateProgress(0.9 * (base + f / count));
         return !this->CheckAbort();
       });
-    if (report.aborted || this->CheckAbort())
-    {
-      return aborted();
-    }
-    if (!report.ok)
-    {
-      return fail(Sentence(report.error));
-    }
-  }
-  if (steps > 0 && ++this->CurrentTimeIndex < steps)
+  if (report.aborted || this->CheckAbort())
   {
-    request->Set(SDDP::CONTINUE_EXECUTING(), 1);
-    this->InSequence = true;
-    return 1;
+    pass.aborted = true;
+    this->EndSequence(pass, false);
+    return false;
   }
-
-  // ---- all poses seen: scale, and write both outputs
-  mdcore::LearnedStiffness L;
-  const mdcore::Report report = I.learner.finish(L);
   if (!report.ok)
   {
-    return fail(Sentence(report.error));
+    return this->Fail(pass, Sentence(report.error));
   }
-  stop(true);
-  this->NumberOfPosesLearned = L.numPoses;
-  this->UpdateProgress(0.92);
+  return true;
+}
 
-  const vtkIdType numCells = reference->GetNumberOfCells();
-  const std::vector<vtkIdType>& cellOf = I.tris.cellOfTriangle;
-  output->ShallowCopy(reference);
-  vtkCellData* cd = output->GetCellData();
+bool vtkLearnStiffness::FinishLearning(Pass& pass)
+{
+  const mdcore::Report report = this->Internal->learner.finish(pass.learned);
+  if (!report.ok)
+  {
+    return this->Fail(pass, Sentence(report.error));
+  }
+  this->EndSequence(pass, true);
+  this->NumberOfPosesLearned = pass.learned.numPoses;
+  this->UpdateProgress(0.92);
+  return true;
+}
+
+vtkDoubleArray* vtkLearnStiffness::WriteOutput(Pass& pass)
+{
+  const mdcore::LearnedStiffness& L = pass.learned;
+  const vtkIdType numCells = pass.reference->GetNumberOfCells();
+  const std::vector<vtkIdType>& cellOf = this->Internal->tris.cellOfTriangle;
+  pass.output->ShallowCopy(pass.reference);
+  vtkCellData* cd = pass.output->GetCellData();
   cd->AddArray(CellArray("ShearStiffness", 1, numCells, cellOf, L.shear));
   cd->AddArray(CellArray("BendingStiffness", 3, numCells, cellOf, L.bendingFaceEdges));
-  const char* axisNames[3] = { "BendingStiffnessX", "BendingStiffnessY", "BendingStiffnessZ" };
   if (this->Anisotropic)
   {
     for (int a = 0; a < 3; ++a)
     {
-      cd->AddArray(CellArray(axisNames[a], 3, numCells, cellOf, L.bendingAxisFaceEdges[a]));
+      cd->AddArray(CellArray(AxisNames[a], 3, numCells, cellOf, L.bendingAxisFaceEdges[a]));
     }
   }
   // Every point of a group gets the value of its group (held by the group's first point).
-  const vtkMaterialDeformDetail::Welding& weld = I.tris.weld;
-  vtkNew<vtkDoubleArray> pointBending;
+  const vtkMaterialDeformDetail::Welding& weld = this->Internal->tris.weld;
+  auto pointBending = vtkSmartPointer<vtkDoubleArray>::New();
   pointBending->SetName("BendingStiffness");
   pointBending->SetNumberOfTuples(L.pointBending.size());
   for (vtkIdType p = 0; p < pointBending->GetNumberOfTuples(); ++p)
   {
     pointBending->SetValue(p, L.pointBending[weld.firstPoint[weld.vertexOfPoint[p]]]);
   }
-  output->GetPointData()->AddArray(pointBending);
+  pass.output->GetPointData()->AddArray(pointBending);
+  return pointBending;
+}
 
-  // Port 1: every (welded) mesh edge once, between the groups' first points (sorted by that
-  // point pair), value = mean of its dual edges, 1 on boundary edges. dual_edges orders by
+void vtkLearnStiffness::WriteEdges(Pass& pass, vtkDoubleArray* pointBending)
+{
+  // Every (welded) mesh edge once, between the groups' first points (sorted by that point
+  // pair), value = mean of its dual edges, 1 on boundary edges. dual_edges orders by
   // (smaller point, larger point), the same order.
-  std::vector<std::pair<int, int>> meshEdges;
-  meshEdges.reserve(static_cast<size_t>(I.learnFaces.rows()) * 3);
-  for (Eigen::Index f = 0; f < I.learnFaces.rows(); ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      const int a = I.learnFaces(f, c), b = I.learnFaces(f, (c + 1) % 3);
-      meshEdges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  }
-  std::sort(meshEdges.begin(), meshEdges.end());
-  meshEdges.erase(std::unique(meshEdges.begin(), meshEdges.end()), meshEdges.end());
+  const mdcore::LearnedStiffness& L = pass.learned;
+  const std::vector<std::pair<int, int>> meshEdges = MeshEdges(this->Internal->learnFaces);
   const int fields = this->Anisotropic ? 4 : 1;
   std::array<vtkNew<vtkDoubleArray>, 4> edgeValues;
   for (int k = 0; k < fields; ++k)
   {
-    edgeValues[k]->SetName(k == 0 ? "BendingStiffness" : axisNames[k - 1]);
+    edgeValues[k]->SetName(k == 0 ? "BendingStiffness" : AxisNames[k - 1]);
     edgeValues[k]->SetNumberOfTuples(static_cast<vtkIdType>(meshEdges.size()));
   }
-  vtkNew<vtkIdTypeArray> connectivity;
-  connectivity->SetNumberOfTuples(static_cast<vtkIdType>(meshEdges.size()) * 2);
-  vtkNew<vtkIdTypeArray> offsets;
-  offsets->SetNumberOfTuples(static_cast<vtkIdType>(meshEdges.size()) + 1);
   size_t d = 0;
   for (size_t e = 0; e < meshEdges.size(); ++e)
   {
-    connectivity->SetValue(2 * e, meshEdges[e].first);
-    connectivity->SetValue(2 * e + 1, meshEdges[e].second);
-    offsets->SetValue(e, 2 * e);
     std::array<double, 4> sum{ 0, 0, 0, 0 };
     int n = 0;
     while (d < L.duals.size() && std::make_pair(L.duals[d].point[0], L.duals[d].point[1]) == meshEdges[e])
@@ -654,18 +720,13 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
       edgeValues[k]->SetValue(e, n > 0 ? sum[k] / n : 1.0);
     }
   }
-  offsets->SetValue(static_cast<vtkIdType>(meshEdges.size()), 2 * static_cast<vtkIdType>(meshEdges.size()));
-  vtkNew<vtkCellArray> lines;
-  lines->SetData(offsets, connectivity);
-  edges->SetPoints(reference->GetPoints());
-  edges->SetLines(lines);
+  pass.edges->SetPoints(pass.reference->GetPoints());
+  pass.edges->SetLines(Lines(meshEdges));
   for (int k = 0; k < fields; ++k)
   {
-    edges->GetCellData()->AddArray(edgeValues[k]);
+    pass.edges->GetCellData()->AddArray(edgeValues[k]);
   }
-  edges->GetPointData()->AddArray(pointBending);
-  this->UpdateProgress(1.0);
-  return 1;
+  pass.edges->GetPointData()->AddArray(pointBending);
 }
 
 void vtkLearnStiffness::PrintSelf(ostream& os, vtkIndent indent)

@@ -57,7 +57,9 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
+#include <string> // for std::string
 
+class vtkDoubleArray;
 class vtkMultiProcessController;
 
 class VTKMATERIALDEFORMFILTERS_EXPORT vtkLearnStiffness : public vtkPolyDataAlgorithm
@@ -178,6 +180,40 @@ protected:
 private:
   vtkLearnStiffness(const vtkLearnStiffness&) = delete;
   void operator=(const vtkLearnStiffness&) = delete;
+
+  ///@{
+  /**
+   * The steps of RequestData. A Pass (vtkLearnStiffness.cxx) holds one call's request, inputs
+   * and outputs and what the steps found; a step returning false has ended the sequence with
+   * no output: an error (reported) or, with Pass::aborted, an abort.
+   * - RequestDataParallel: MPI: gathers the pieces, runs RequestData serially on rank 0 and
+   *   scatters the fields.
+   * - VisitStepsOnly: a rank > 0 of a piece request visits the time steps, outputs nothing.
+   * - ReadReference: the reference's triangles and points (then WeldReference: the point
+   *   groups and the learner's triangles; BeginLearner: the learner started on them).
+   * - ReadPoses: this pass's poses (one time step, or every connection), each checked against
+   *   the reference and added to the learner (ReadPose).
+   * - ContinueSequence: asks the executive for the next time step, if there is one.
+   * - FinishLearning: the learned fields, the sequence ended.
+   * - WriteOutput: port 0, the reference with the learned arrays; returns its point array.
+   * - WriteEdges: port 1, the mesh edges with their bending and that point array.
+   * - EndSequence, Fail: end the temporal sequence (Fail: report an error, clear the outputs).
+   */
+  struct Pass;
+  int RequestDataParallel(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int VisitStepsOnly(Pass& pass);
+  bool ReadReference(Pass& pass);
+  bool WeldReference(Pass& pass);
+  bool BeginLearner(Pass& pass);
+  bool ReadPoses(Pass& pass);
+  bool ReadPose(Pass& pass, int index, int count);
+  bool ContinueSequence(Pass& pass);
+  bool FinishLearning(Pass& pass);
+  vtkDoubleArray* WriteOutput(Pass& pass);
+  void WriteEdges(Pass& pass, vtkDoubleArray* pointBending);
+  void EndSequence(Pass& pass, bool ok);
+  bool Fail(Pass& pass, const std::string& message);
+  ///@}
 };
 
 #endif

@@ -767,4 +767,28 @@ int NumberOfTimeSteps(vtkInformationVector* poses)
   vtkInformation* info = poses->GetInformationObject(0);
   return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
 }
+
+// ---- Shared by PaintStiffness and LearnStiffness.
+
+bool IsLaterPiece(vtkInformationVector* outputVector)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  return outInfo->Has(SDDP::UPDATE_PIECE_NUMBER()) && outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()) > 0;
+}
+
+bool FindPointBeyond(const mdcore::Faces& faces, vtkIdType numPoints, Eigen::Index& face, int& corner)
+{
+  for (face = 0; face < faces.rows(); ++face)
+  {
+    for (corner = 0; corner < 3; ++corner)
+    {
+      if (faces(face, corner) < 0 || faces(face, corner) >= numPoints)
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
 } // namespace vtkMaterialDeformDetail

@@ -143,6 +143,16 @@ void RequestWholeInput(vtkInformationVector** inputVector, int numPorts);
 /// Temporal mode of a pose port: its number of time steps when it has exactly one connection
 /// whose source has time steps, else 0.
 int NumberOfTimeSteps(vtkInformationVector* poses);
+
+// ---- Shared by PaintStiffness and LearnStiffness.
+
+/// True when output port 0 is asked for a piece after the first: a rank > 0 of a filter whose
+/// result is global, which leaves it on rank 0 and outputs nothing.
+bool IsLaterPiece(vtkInformationVector* outputVector);
+
+/// The first triangle corner (face, corner) naming a point outside [0, numPoints); false if
+/// every corner is a point of the input.
+bool FindPointBeyond(const mdcore::Faces& faces, vtkIdType numPoints, Eigen::Index& face, int& corner);
 } // namespace vtkMaterialDeformDetail
 
 #endif

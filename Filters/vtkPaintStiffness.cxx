@@ -14,7 +14,7 @@
 #include "vtkPolyData.h"
 #include "vtkSelection.h"
 #include "vtkSelectionNode.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkSmartPointer.h"
 
 #include "vtkMaterialDeformAdapter.h"
 
@@ -32,7 +32,6 @@
 vtkStandardNewMacro(vtkPaintStiffness);
 
 using namespace vtkMaterialDeformDetail;
-using SDDP = vtkStreamingDemandDrivenPipeline;
 
 struct vtkPaintStiffness::Internals
 {
@@ -83,20 +82,25 @@ namespace
 {
 /// The value of `array` (point values: one per input point) for every element of the
 /// association `to` (cells, or vertices of the welding), from its own association `from`: as
-/// is (points to vertices: GroupValues), the mean of a cell's points, or the mean of the cells
+/// is (points to vertices: PointValues), the mean of a cell's points, or the mean of the cells
 /// that use any point of a vertex.
-Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mesh, const Welding& weld)
+Eigen::VectorXd Resample(vtkDataArray* array, int from, int to, vtkPolyData* mesh, const Triangulation& tris)
 {
   const vtkIdType numPoints = mesh->GetNumberOfPoints(), numCells = mesh->GetNumberOfCells();
+  const Welding& weld = tris.weld;
   const Eigen::Index numVertices = weld.NumberOfVertices();
   if (from == to)
   {
+    if (from == vtkDataObject::FIELD_ASSOCIATION_POINTS)
+    {
+      return PointValues(array, tris, 0);
+    }
     Eigen::VectorXd v(array->GetNumberOfTuples());
     for (vtkIdType i = 0; i < v.size(); ++i)
     {
       v[i] = array->GetComponent(i, 0);
     }
-    return from == vtkDataObject::FIELD_ASSOCIATION_POINTS ? GroupValues(v, weld, nullptr) : v;
+    return v;
   }
   vtkNew<vtkIdList> ids;
   if (to == vtkDataObject::FIELD_ASSOCIATION_CELLS)
@@ -151,65 +155,205 @@ vtkIdType FirstNonPositive(const Eigen::VectorXd& v)
   }
   return -1;
 }
+
+/// The first point with a non-finite coordinate (its coordinates in x), or -1.
+vtkIdType FirstNonFinitePoint(vtkPolyData* input, double x[3])
+{
+  for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+  {
+    input->GetPoint(p, x);
+    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+    {
+      return p;
+    }
+  }
+  return -1;
+}
+
+/// The painted elements (cells, or vertices of the welding; `count` of them) of the selected
+/// triangles: a triangle's cell, or its three vertices.
+std::vector<char> SelectedElements(const std::vector<char>& selectedTriangles,
+  const Triangulation& tris,
+  bool cells,
+  vtkIdType count)
+{
+  std::vector<char> selected(static_cast<size_t>(count), 0);
+  for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
+  {
+    if (!selectedTriangles[f])
+    {
+      continue;
+    }
+    if (cells)
+    {
+      selected[tris.cellOfTriangle[f]] = 1;
+      continue;
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      selected[tris.faces(f, c)] = 1;
+    }
+  }
+  return selected;
+}
+
+/// What the girth was computed from: the points' and cells' arrays, by (object, MTime).
+std::vector<std::pair<const void*, vtkMTimeType>> GirthKey(vtkPolyData* input)
+{
+  std::vector<std::pair<const void*, vtkMTimeType>> key;
+  const auto addArray = [&key](vtkObject* o) { key.emplace_back(o, o ? o->GetMTime() : 0); };
+  addArray(input->GetPoints()->GetData());
+  for (vtkCellArray* c : { input->GetPolys(), input->GetStrips() })
+  {
+    addArray(c ? c->GetOffsetsArray() : nullptr);
+    addArray(c ? c->GetConnectivityArray() : nullptr);
+  }
+  return key;
+}
+
+/// A cell's distance is the least of its triangles' centroid distances, over every triangle of
+/// the input (`unwelded`, in point ids; also those whose corners merged), from the distances D
+/// of the vertices of `weld`.
+Eigen::VectorXd CellDistances(const Triangulation& unwelded,
+  const Welding& weld,
+  const Eigen::VectorXd& D,
+  vtkIdType numCells)
+{
+  mdcore::Faces corners(unwelded.faces.rows(), 3);
+  for (Eigen::Index f = 0; f < corners.rows(); ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      corners(f, c) = weld.vertexOfPoint[unwelded.faces(f, c)];
+    }
+  }
+  Eigen::VectorXd distance = Eigen::VectorXd::Constant(numCells, std::numeric_limits<double>::infinity());
+  const Eigen::VectorXd faceD = mdcore::face_distance(corners, D);
+  for (Eigen::Index f = 0; f < corners.rows(); ++f)
+  {
+    double& d = distance[unwelded.cellOfTriangle[f]];
+    d = std::min(d, faceD[f]);
+  }
+  return distance;
+}
+
+/// The progress of a core computation as the filter's (within its progress shift and scale);
+/// false (stop) once the filter is aborted.
+mdcore::ProgressFunction ProgressOf(vtkAlgorithm* self)
+{
+  return [self](double f)
+  {
+    self->UpdateProgress(f);
+    return !self->CheckAbort();
+  };
+}
 } // namespace
+
+/// One execution's data, filled step by step by RequestData.
+struct vtkPaintStiffness::Stroke
+{
+  vtkPolyData* input = nullptr;
+  vtkSelection* selection = nullptr; ///< null: paint everything
+  std::string name;                  ///< ArrayName
+  bool cells = false;                ///< Association is cell data
+  vtkNew<vtkPolyData> mesh;          ///< the input, for cell point queries without building links on it
+  /// Every triangle of the input in point ids (the distances of cells whose corners merged).
+  Triangulation unwelded;
+  /// Coincident points as one vertex: the distances, the falloff and the girth cross seams.
+  /// Point values live on vertices and are written to every point of a vertex at the end.
+  Triangulation tris;
+  mdcore::Points V;  ///< vertex positions
+  vtkIdType k = 0;   ///< painted elements: cells or vertices
+  vtkIdType kIn = 0; ///< the array's tuples: cells or points
+  std::vector<char> selectedTriangles;
+  std::vector<char> selected; ///< per painted element
+  Eigen::VectorXd old;        ///< the existing values (or DefaultValue), per painted element
+  Eigen::VectorXd target;     ///< the stroke's value, per painted element
+  Eigen::VectorXd girth;      ///< Source = Girth: the local radius, per painted element
+  Eigen::VectorXd distance;   ///< from the selection along the surface; empty: no falloff
+  Eigen::VectorXd painted;
+  bool aborted = false; ///< a step stopped on abort (not on an error)
+};
 
 int vtkPaintStiffness::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
-  vtkSelection* selection = vtkSelection::GetData(inputVector[1], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   output->Initialize();
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  if (outInfo->Has(SDDP::UPDATE_PIECE_NUMBER()) && outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()) > 0)
+  if (IsLaterPiece(outputVector))
   {
     return 1; // not rank 0 of a parallel run: rank 0 holds the result
   }
   this->UpdateProgress(0.0);
+  if (!this->CheckInput(input))
+  {
+    return 0;
+  }
+  Stroke s;
+  s.input = input;
+  s.selection = vtkSelection::GetData(inputVector[1], 0);
+  s.name = this->ArrayName;
+  s.cells = this->Association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  if (!this->TriangulateAndWeld(s) || !this->ReadSelection(s) || !this->ReadExistingValues(s) ||
+      !this->ComputeTarget(s))
+  {
+    return s.aborted ? 1 : 0; // an abort hands downstream an empty output
+  }
+  this->UpdateProgress(0.55);
+  if (!this->ComputeDistances(s) || !this->PaintValues(s))
+  {
+    return s.aborted ? 1 : 0;
+  }
+  this->WriteOutput(s, output);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+bool vtkPaintStiffness::CheckInput(vtkPolyData* input)
+{
   if (!input || input->GetNumberOfPoints() == 0 || input->GetNumberOfCells() == 0)
   {
     vtkErrorMacro("The input mesh is empty (" << (input ? input->GetNumberOfPoints() : 0) << " points, "
                                               << (input ? input->GetNumberOfCells() : 0)
                                               << " cells): PaintStiffness needs triangles.");
-    return 0;
+    return false;
   }
-
-  // ---- parameters
   const std::string name = this->ArrayName ? this->ArrayName : "";
   if (name.empty())
   {
     vtkErrorMacro("ArrayName is empty: give the name of the stiffness array to paint.");
-    return 0;
+    return false;
   }
-  const bool cells = this->Association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
-  if (!cells && this->Association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
+  if (this->Association != vtkDataObject::FIELD_ASSOCIATION_CELLS &&
+      this->Association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
     vtkErrorMacro("Association " << this->Association << " of array '" << name
                                  << "' is unknown: use 0 (point data) or 1 (cell data).");
-    return 0;
+    return false;
   }
   if (this->Source == CONSTANT && !(std::isfinite(this->Value) && this->Value > 0.0))
   {
     vtkErrorMacro(
       "Value is " << this->Value << ": the stiffness painted into '" << name << "' must be a finite number > 0.");
-    return 0;
+    return false;
   }
   if (!(std::isfinite(this->DefaultValue) && this->DefaultValue > 0.0))
   {
     vtkErrorMacro("DefaultValue is " << this->DefaultValue << ": the stiffness of '" << name
                                      << "' where it did not exist must be a finite number > 0.");
-    return 0;
+    return false;
   }
   if (!std::isfinite(this->Falloff))
   {
     vtkErrorMacro("Falloff is " << this->Falloff << ": it must be a finite distance >= 0.");
-    return 0;
+    return false;
   }
   if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
   {
     vtkErrorMacro("MergeTolerance is " << this->MergeTolerance << ": it must be a fraction in [0, 1].");
-    return 0;
+    return false;
   }
   if (this->Source != CONSTANT)
   {
@@ -219,412 +363,383 @@ int vtkPaintStiffness::RequestData(vtkInformation*,
       {
         vtkErrorMacro("StiffnessRange is (" << this->StiffnessRange[0] << ", " << this->StiffnessRange[1]
                                             << "): both ends must be finite numbers > 0.");
-        return 0;
+        return false;
       }
     }
   }
+  return true;
+}
 
-  // ---- mesh
-  Triangulation tris = Triangulate(input);
-  if (tris.faces.rows() == 0)
+bool vtkPaintStiffness::TriangulateAndWeld(Stroke& s)
+{
+  vtkPolyData* input = s.input;
+  s.tris = Triangulate(input);
+  if (s.tris.faces.rows() == 0)
   {
     vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
                                                                      << input->GetNumberOfLines()
                                                                      << " lines): nothing to paint.");
-    return 0;
+    return false;
   }
-  for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
+  Eigen::Index face;
+  int corner;
+  if (FindPointBeyond(s.tris.faces, input->GetNumberOfPoints(), face, corner))
   {
-    for (int c = 0; c < 3; ++c)
-    {
-      if (tris.faces(f, c) < 0 || tris.faces(f, c) >= input->GetNumberOfPoints())
-      {
-        vtkErrorMacro("Cell " << tris.cellOfTriangle[f] << " uses point " << tris.faces(f, c) << " beyond the "
-                              << input->GetNumberOfPoints() << " points of the input.");
-        return 0;
-      }
-    }
+    vtkErrorMacro("Cell " << s.tris.cellOfTriangle[face] << " uses point " << s.tris.faces(face, corner)
+                          << " beyond the " << input->GetNumberOfPoints() << " points of the input.");
+    return false;
   }
-  vtkNew<vtkPolyData> mesh; // for cell point queries without building links on the input
-  mesh->ShallowCopy(input);
-  const vtkIdType n = input->GetNumberOfPoints(), numCells = input->GetNumberOfCells();
-  for (vtkIdType p = 0; p < n; ++p)
+  s.mesh->ShallowCopy(input);
+  double x[3];
+  if (const vtkIdType p = FirstNonFinitePoint(input, x); p >= 0)
   {
-    double x[3];
-    input->GetPoint(p, x);
-    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
-    {
-      vtkErrorMacro("Input point " << p << " is not finite (" << x[0] << " " << x[1] << " " << x[2]
-                                   << "): PaintStiffness needs finite coordinates (fix or remove that point).");
-      return 0;
-    }
+    vtkErrorMacro("Input point " << p << " is not finite (" << x[0] << " " << x[1] << " " << x[2]
+                                 << "): PaintStiffness needs finite coordinates (fix or remove that point).");
+    return false;
   }
-
-  // ---- coincident points -> one vertex: the distances, the falloff and the girth cross seams.
-  // Point values live on vertices (nv) and are written to every point of a vertex at the end.
-  const Triangulation unwelded = tris; // every triangle, in point ids (collapsed cells' distances)
-  WeldPoints(input, this->MergePoints, this->MergeTolerance, tris);
-  const Welding& weld = tris.weld;
-  const int m = static_cast<int>(tris.faces.rows());
-  if (m == 0)
+  s.unwelded = s.tris;
+  WeldPoints(input, this->MergePoints, this->MergeTolerance, s.tris);
+  if (s.tris.faces.rows() == 0)
   {
     vtkErrorMacro("Every triangle of the input has two corners within MergeTolerance of each other ("
-                  << tris.numCollapsed
+                  << s.tris.numCollapsed
                   << " triangles): nothing to paint; lower MergeTolerance or turn MergePoints off.");
-    return 0;
+    return false;
   }
-  if (tris.numCollapsed > 0)
+  if (s.tris.numCollapsed > 0)
   {
-    vtkWarningMacro(<< tris.numCollapsed << " triangles have two corners merged by MergePoints (the first is cell "
-                    << tris.firstCollapsedCell
+    vtkWarningMacro(<< s.tris.numCollapsed << " triangles have two corners merged by MergePoints (the first is cell "
+                    << s.tris.firstCollapsedCell
                     << "): the distances leave them out, their cells take the distance of their corners.");
   }
-  const vtkIdType nv = weld.NumberOfVertices();
-  const vtkIdType k = cells ? numCells : nv;  // painted elements: cells or vertices
-  const vtkIdType kIn = cells ? numCells : n; // the array's tuples: cells or points
-  const mdcore::Points V = VertexPositions(input->GetPoints(), weld);
+  s.k = s.cells ? input->GetNumberOfCells() : s.tris.weld.NumberOfVertices();
+  s.kIn = s.cells ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+  s.V = VertexPositions(input->GetPoints(), s.tris.weld);
+  return true;
+}
 
-  // ---- selection -> triangles
-  std::vector<char> selectedTriangles(static_cast<size_t>(m), selection ? 0 : 1);
-  if (selection)
+bool vtkPaintStiffness::ReadSelection(Stroke& s)
+{
+  const size_t m = static_cast<size_t>(s.tris.faces.rows());
+  if (!s.selection)
   {
-    std::vector<char> flags;
-    mdcore::IdSample beyondNodes;
-    std::string firstBeyond;
-    for (unsigned int node = 0; node < selection->GetNumberOfNodes(); ++node)
+    s.selectedTriangles.assign(m, 1);
+    s.selected.assign(static_cast<size_t>(s.k), 1);
+    return true;
+  }
+  s.selectedTriangles.assign(m, 0);
+  std::vector<char> flags;
+  mdcore::IdSample beyondNodes;
+  std::string firstBeyond;
+  for (unsigned int node = 0; node < s.selection->GetNumberOfNodes(); ++node)
+  {
+    std::string error;
+    if (!SelectedTriangles(s.input, s.selection->GetNode(node), s.tris, flags, error))
     {
-      std::string error;
-      if (!SelectedTriangles(input, selection->GetNode(node), tris, flags, error))
-      {
-        vtkErrorMacro("Selection node " << node << ": " << error << ".");
-        return 0;
-      }
-      if (const std::string beyond = IdsBeyondInput(input, selection->GetNode(node)); !beyond.empty())
-      {
-        beyondNodes.add(node); // one summary line, not one per node
-        firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
-      }
-      for (int f = 0; f < m; ++f)
-      {
-        selectedTriangles[f] = selectedTriangles[f] || flags[f];
-      }
+      vtkErrorMacro("Selection node " << node << ": " << error << ".");
+      return false;
     }
-    if (!beyondNodes.empty())
+    if (const std::string beyond = IdsBeyondInput(s.input, s.selection->GetNode(node)); !beyond.empty())
     {
-      vtkWarningMacro(<< (beyondNodes.count == 1 ? "Selection node " : "Selection nodes ") << beyondNodes.ids() << ": "
-                      << firstBeyond << (beyondNodes.count == 1 ? "." : " (in the first of them)."));
+      beyondNodes.add(node); // one summary line, not one per node
+      firstBeyond = firstBeyond.empty() ? beyond : firstBeyond;
     }
-    if (std::find(selectedTriangles.begin(), selectedTriangles.end(), 1) == selectedTriangles.end())
+    for (size_t f = 0; f < m; ++f)
     {
-      vtkErrorMacro("The selection (" << selection->GetNumberOfNodes()
-                                      << " nodes) selects no cell of the input, so there is nothing to paint into '"
-                                      << name
-                                      << "' (a point selection selects the faces whose three points are all "
-                                         "selected). Disconnect it to paint everything.");
-      return 0;
+      s.selectedTriangles[f] = s.selectedTriangles[f] || flags[f];
     }
   }
-  std::vector<char> selected(static_cast<size_t>(k), selection ? 0 : 1);
-  if (selection)
+  if (!beyondNodes.empty())
   {
-    for (int f = 0; f < m; ++f)
-    {
-      if (selectedTriangles[f])
-      {
-        if (cells)
-        {
-          selected[tris.cellOfTriangle[f]] = 1;
-        }
-        else
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            selected[tris.faces(f, c)] = 1;
-          }
-        }
-      }
-    }
+    vtkWarningMacro(<< (beyondNodes.count == 1 ? "Selection node " : "Selection nodes ") << beyondNodes.ids() << ": "
+                    << firstBeyond << (beyondNodes.count == 1 ? "." : " (in the first of them)."));
   }
+  if (std::find(s.selectedTriangles.begin(), s.selectedTriangles.end(), 1) == s.selectedTriangles.end())
+  {
+    vtkErrorMacro("The selection (" << s.selection->GetNumberOfNodes()
+                                    << " nodes) selects no cell of the input, so there is nothing to paint into '"
+                                    << s.name
+                                    << "' (a point selection selects the faces whose three points are all "
+                                       "selected). Disconnect it to paint everything.");
+    return false;
+  }
+  s.selected = SelectedElements(s.selectedTriangles, s.tris, s.cells, s.k);
+  return true;
+}
 
-  // ---- existing values
-  vtkDataSetAttributes* data = cells ? static_cast<vtkDataSetAttributes*>(input->GetCellData())
-                                     : static_cast<vtkDataSetAttributes*>(input->GetPointData());
-  vtkDataSetAttributes* other = cells ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
-                                      : static_cast<vtkDataSetAttributes*>(input->GetCellData());
-  const char* where = cells ? "cell" : "point";
-  Eigen::VectorXd old = Eigen::VectorXd::Constant(k, this->DefaultValue);
-  if (vtkAbstractArray* existing = data->GetAbstractArray(name.c_str()))
+bool vtkPaintStiffness::ReadExistingValues(Stroke& s)
+{
+  vtkPolyData* input = s.input;
+  vtkDataSetAttributes* data = s.cells ? static_cast<vtkDataSetAttributes*>(input->GetCellData())
+                                       : static_cast<vtkDataSetAttributes*>(input->GetPointData());
+  vtkDataSetAttributes* other = s.cells ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
+                                        : static_cast<vtkDataSetAttributes*>(input->GetCellData());
+  const char* where = s.cells ? "cell" : "point";
+  const std::string& name = s.name;
+  s.old = Eigen::VectorXd::Constant(s.k, this->DefaultValue);
+  vtkAbstractArray* existing = data->GetAbstractArray(name.c_str());
+  if (!existing)
   {
-    vtkDataArray* values = vtkDataArray::SafeDownCast(existing);
-    if (!values || values->GetNumberOfComponents() != 1)
+    if (other->GetAbstractArray(name.c_str()))
     {
-      vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
-                              << existing->GetNumberOfComponents() << " components"
-                              << (values ? "" : " and is not numeric")
-                              << "; PaintStiffness paints 1-component stiffness arrays (choose another "
-                                 "ArrayName).");
-      return 0;
+      vtkWarningMacro("Array '" << name << "' exists in the input's " << AssociationName(s.cells ? 0 : 1)
+                                << ", not in its " << AssociationName(this->Association)
+                                << ": painting a new array there over DefaultValue " << this->DefaultValue << ".");
     }
-    if (values->GetNumberOfTuples() != kIn)
+    return true;
+  }
+  vtkDataArray* values = vtkDataArray::SafeDownCast(existing);
+  if (!values || values->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
+                            << existing->GetNumberOfComponents() << " components"
+                            << (values ? "" : " and is not numeric")
+                            << "; PaintStiffness paints 1-component stiffness arrays (choose another "
+                               "ArrayName).");
+    return false;
+  }
+  if (values->GetNumberOfTuples() != s.kIn)
+  {
+    vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
+                            << values->GetNumberOfTuples() << " tuples; the input has " << s.kIn << " " << where
+                            << "s: it cannot be painted (choose another ArrayName).");
+    return false;
+  }
+  Eigen::VectorXd given(s.kIn);
+  for (vtkIdType i = 0; i < s.kIn; ++i)
+  {
+    given[i] = values->GetComponent(i, 0);
+    if (!(std::isfinite(given[i]) && given[i] > 0.0))
     {
-      vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
-                              << values->GetNumberOfTuples() << " tuples; the input has " << kIn << " " << where
-                              << "s: it cannot be painted (choose another ArrayName).");
-      return 0;
-    }
-    Eigen::VectorXd given(kIn);
-    for (vtkIdType i = 0; i < kIn; ++i)
-    {
-      given[i] = values->GetComponent(i, 0);
-      if (!(std::isfinite(given[i]) && given[i] > 0.0))
-      {
-        vtkErrorMacro("Array '" << name << "' has the value " << given[i] << " at " << where << " " << i
-                                << "; stiffness must be a finite number > 0.");
-        return 0;
-      }
-    }
-    mdcore::IdSample differing;
-    old = cells ? given : GroupValues(given, weld, &differing);
-    if (!differing.empty())
-    {
-      vtkWarningMacro(
-        "Array '" << name << "' differs between merged points in " << differing.count
-                  << (differing.count == 1 ? " group (its first point: " : " groups (their first points: ")
-                  << differing.ids() << "): each group gets the mean of its points (MergePoints).");
+      vtkErrorMacro("Array '" << name << "' has the value " << given[i] << " at " << where << " " << i
+                              << "; stiffness must be a finite number > 0.");
+      return false;
     }
   }
-  else if (other->GetAbstractArray(name.c_str()))
+  mdcore::IdSample differing;
+  s.old = s.cells ? given : GroupValues(given, s.tris.weld, &differing);
+  if (!differing.empty())
   {
-    vtkWarningMacro("Array '" << name << "' exists in the input's " << AssociationName(cells ? 0 : 1) << ", not in its "
-                              << AssociationName(this->Association) << ": painting a new array there over DefaultValue "
-                              << this->DefaultValue << ".");
+    vtkWarningMacro("Array '" << name << "' differs between merged points in " << differing.count
+                              << (differing.count == 1 ? " group (its first point: " : " groups (their first points: ")
+                              << differing.ids() << "): each group gets the mean of its points (MergePoints).");
   }
+  return true;
+}
 
-  // ---- target
-  Eigen::VectorXd target = Eigen::VectorXd::Constant(k, this->Value);
-  Eigen::VectorXd girthOut;
-  if (this->Source == GIRTH)
+bool vtkPaintStiffness::ComputeTarget(Stroke& s)
+{
+  switch (this->Source)
   {
-    Internals& I = *this->Internal;
-    std::vector<std::pair<const void*, vtkMTimeType>> key;
-    const auto addArray = [&key](vtkObject* o) { key.emplace_back(o, o ? o->GetMTime() : 0); };
-    addArray(input->GetPoints()->GetData());
-    for (vtkCellArray* c : { input->GetPolys(), input->GetStrips() })
-    {
-      addArray(c ? c->GetOffsetsArray() : nullptr);
-      addArray(c ? c->GetConnectivityArray() : nullptr);
-    }
-    const double merge = this->MergePoints ? this->MergeTolerance : -1.0;
-    if (key != I.girthKey || merge != I.girthMerge || I.girth.size() != nv)
-    {
-      I.girthKey.clear();
-      this->SetProgressShiftScale(0.05, 0.5);
-      const mdcore::Report report = mdcore::girth(V,
-        tris.faces,
-        I.girth,
-        {},
-        [this](double f)
-        {
-          this->UpdateProgress(f);
-          return !this->CheckAbort();
-        });
-      this->SetProgressShiftScale(0.0, 1.0);
-      if (report.aborted || this->CheckAbort())
-      {
-        I.girth.resize(0);
-        output->Initialize();
-        return 1;
-      }
-      if (!report.ok)
-      {
-        vtkErrorMacro("Source Girth: " << report.error << ".");
-        return 0;
-      }
-      I.girthKey = key;
-      I.girthMerge = merge;
-      ++this->GirthComputations;
-    }
-    if (cells)
-    {
-      vtkNew<vtkDoubleArray> radius; // per point, for Resample
-      radius->SetNumberOfTuples(n);
-      for (vtkIdType p = 0; p < n; ++p)
-      {
-        radius->SetValue(p, I.girth[weld.vertexOfPoint[p]]);
-      }
-      girthOut = Resample(radius, vtkDataObject::FIELD_ASSOCIATION_POINTS, this->Association, mesh, weld);
-    }
-    else
-    {
-      girthOut = I.girth;
-    }
-    const double range[2] = { girthOut.minCoeff(), girthOut.maxCoeff() };
-    target = mdcore::remap(girthOut, range, this->StiffnessRange);
+    case GIRTH:
+      return this->GirthTarget(s);
+    case TEXTURE:
+      return this->TextureTarget(s);
+    default:
+      s.target = Eigen::VectorXd::Constant(s.k, this->Value);
+      return true;
   }
-  else if (this->Source == TEXTURE)
-  {
-    vtkInformation* info = this->GetInputArrayInformation(0);
-    const char* textureName = info->Get(vtkDataObject::FIELD_NAME());
-    const int association = info->Has(vtkDataObject::FIELD_ASSOCIATION())
-                              ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
-                              : vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    if (!textureName || !*textureName || std::string(textureName) == "None")
-    {
-      vtkErrorMacro("Source is Texture but no TextureArray is chosen: pick a point or cell scalar array.");
-      return 0;
-    }
-    if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS && association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
-    {
-      vtkErrorMacro("TextureArray '" << textureName << "' has the association " << association
-                                     << ", which is neither point nor cell data.");
-      return 0;
-    }
-    vtkDataSetAttributes* textureData = association == vtkDataObject::FIELD_ASSOCIATION_POINTS
-                                          ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
-                                          : static_cast<vtkDataSetAttributes*>(input->GetCellData());
-    vtkDataArray* texture = textureData->GetArray(textureName);
-    if (!texture)
-    {
-      vtkErrorMacro(
-        "TextureArray '" << textureName << "' is not in the input's " << AssociationName(association) << ".");
-      return 0;
-    }
-    if (texture->GetNumberOfComponents() != 1)
-    {
-      vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
-                                     << texture->GetNumberOfComponents()
-                                     << " components; it must be a scalar (e.g. make one with a Calculator).");
-      return 0;
-    }
-    const vtkIdType textureCount =
-      association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? input->GetNumberOfPoints() : input->GetNumberOfCells();
-    if (texture->GetNumberOfTuples() != textureCount)
-    {
-      vtkErrorMacro(
-        "TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
-                         << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
-                         << (association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? " points." : " cells."));
-      return 0;
-    }
-    for (vtkIdType i = 0; i < texture->GetNumberOfTuples(); ++i)
-    {
-      if (!std::isfinite(texture->GetComponent(i, 0)))
-      {
-        vtkErrorMacro("TextureArray '" << textureName << "' has the value " << texture->GetComponent(i, 0) << " at "
-                                       << (association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? "point " : "cell ")
-                                       << i << "; texture values must be finite.");
-        return 0;
-      }
-    }
-    if (!(std::isfinite(this->TextureRange[0]) && std::isfinite(this->TextureRange[1])) ||
-        this->TextureRange[0] == this->TextureRange[1])
-    {
-      vtkErrorMacro("TextureRange is (" << this->TextureRange[0] << ", " << this->TextureRange[1]
-                                        << "): it must be two different finite numbers.");
-      return 0;
-    }
-    target = mdcore::remap(
-      Resample(texture, association, this->Association, mesh, weld), this->TextureRange, this->StiffnessRange);
-  }
-  this->UpdateProgress(0.55);
+}
 
-  // ---- distance from the selection along the surface
-  Eigen::VectorXd distance;
-  if (selection && this->Falloff > 0.0)
+bool vtkPaintStiffness::GirthTarget(Stroke& s)
+{
+  if (!this->UpdateGirth(s))
   {
-    Eigen::VectorXd D;
-    this->SetProgressShiftScale(0.55, 0.4);
-    const mdcore::Report report = mdcore::surface_distance_from_faces(V,
-      tris.faces,
-      selectedTriangles,
-      this->Falloff,
-      D,
-      [this](double f)
-      {
-        this->UpdateProgress(f);
-        return !this->CheckAbort();
-      });
-    this->SetProgressShiftScale(0.0, 1.0);
-    if (report.aborted || this->CheckAbort())
+    return false;
+  }
+  const Eigen::VectorXd& girth = this->Internal->girth;
+  if (s.cells)
+  {
+    const vtkIdType n = s.input->GetNumberOfPoints();
+    vtkNew<vtkDoubleArray> radius; // per point, for Resample
+    radius->SetNumberOfTuples(n);
+    for (vtkIdType p = 0; p < n; ++p)
     {
-      output->Initialize();
-      return 1;
+      radius->SetValue(p, girth[s.tris.weld.vertexOfPoint[p]]);
     }
-    if (!report.ok)
+    s.girth = Resample(radius, vtkDataObject::FIELD_ASSOCIATION_POINTS, this->Association, s.mesh, s.tris);
+  }
+  else
+  {
+    s.girth = girth;
+  }
+  const double range[2] = { s.girth.minCoeff(), s.girth.maxCoeff() };
+  s.target = mdcore::remap(s.girth, range, this->StiffnessRange);
+  return true;
+}
+
+bool vtkPaintStiffness::UpdateGirth(Stroke& s)
+{
+  Internals& I = *this->Internal;
+  const std::vector<std::pair<const void*, vtkMTimeType>> key = GirthKey(s.input);
+  const double merge = this->MergePoints ? this->MergeTolerance : -1.0;
+  if (key == I.girthKey && merge == I.girthMerge && I.girth.size() == s.tris.weld.NumberOfVertices())
+  {
+    return true;
+  }
+  I.girthKey.clear();
+  this->SetProgressShiftScale(0.05, 0.5);
+  const mdcore::Report report = mdcore::girth(s.V, s.tris.faces, I.girth, {}, ProgressOf(this));
+  this->SetProgressShiftScale(0.0, 1.0);
+  if (report.aborted || this->CheckAbort())
+  {
+    I.girth.resize(0);
+    s.aborted = true;
+    return false;
+  }
+  if (!report.ok)
+  {
+    vtkErrorMacro("Source Girth: " << report.error << ".");
+    return false;
+  }
+  I.girthKey = key;
+  I.girthMerge = merge;
+  ++this->GirthComputations;
+  return true;
+}
+
+bool vtkPaintStiffness::TextureTarget(Stroke& s)
+{
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* texture = this->ReadTextureArray(s.input, association);
+  if (!texture)
+  {
+    return false;
+  }
+  if (!(std::isfinite(this->TextureRange[0]) && std::isfinite(this->TextureRange[1])) ||
+      this->TextureRange[0] == this->TextureRange[1])
+  {
+    vtkErrorMacro("TextureRange is (" << this->TextureRange[0] << ", " << this->TextureRange[1]
+                                      << "): it must be two different finite numbers.");
+    return false;
+  }
+  s.target = mdcore::remap(
+    Resample(texture, association, this->Association, s.mesh, s.tris), this->TextureRange, this->StiffnessRange);
+  return true;
+}
+
+vtkDataArray* vtkPaintStiffness::ReadTextureArray(vtkPolyData* input, int& association)
+{
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* textureName = info->Get(vtkDataObject::FIELD_NAME());
+  association = info->Has(vtkDataObject::FIELD_ASSOCIATION()) ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
+                                                              : vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  if (!textureName || !*textureName || std::string(textureName) == "None")
+  {
+    vtkErrorMacro("Source is Texture but no TextureArray is chosen: pick a point or cell scalar array.");
+    return nullptr;
+  }
+  const bool points = association == vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  if (!points && association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    vtkErrorMacro("TextureArray '" << textureName << "' has the association " << association
+                                   << ", which is neither point nor cell data.");
+    return nullptr;
+  }
+  vtkDataSetAttributes* textureData = points ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
+                                             : static_cast<vtkDataSetAttributes*>(input->GetCellData());
+  vtkDataArray* texture = textureData->GetArray(textureName);
+  if (!texture)
+  {
+    vtkErrorMacro("TextureArray '" << textureName << "' is not in the input's " << AssociationName(association) << ".");
+    return nullptr;
+  }
+  if (texture->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
+                                   << texture->GetNumberOfComponents()
+                                   << " components; it must be a scalar (e.g. make one with a Calculator).");
+    return nullptr;
+  }
+  const vtkIdType textureCount = points ? input->GetNumberOfPoints() : input->GetNumberOfCells();
+  if (texture->GetNumberOfTuples() != textureCount)
+  {
+    vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
+                                   << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
+                                   << (points ? " points." : " cells."));
+    return nullptr;
+  }
+  for (vtkIdType i = 0; i < texture->GetNumberOfTuples(); ++i)
+  {
+    if (!std::isfinite(texture->GetComponent(i, 0)))
     {
-      vtkErrorMacro(<< report.error);
-      return 0;
-    }
-    if (cells)
-    {
-      // Every triangle of the input (also those whose corners merged) in vertex ids: a
-      // cell's distance is the least of its triangles' centroid distances.
-      mdcore::Faces corners(unwelded.faces.rows(), 3);
-      for (Eigen::Index f = 0; f < corners.rows(); ++f)
-      {
-        for (int c = 0; c < 3; ++c)
-        {
-          corners(f, c) = weld.vertexOfPoint[unwelded.faces(f, c)];
-        }
-      }
-      distance = Eigen::VectorXd::Constant(numCells, std::numeric_limits<double>::infinity());
-      const Eigen::VectorXd faceD = mdcore::face_distance(corners, D);
-      for (Eigen::Index f = 0; f < corners.rows(); ++f)
-      {
-        double& d = distance[unwelded.cellOfTriangle[f]];
-        d = std::min(d, faceD[f]);
-      }
-    }
-    else
-    {
-      distance = std::move(D);
+      vtkErrorMacro("TextureArray '" << textureName << "' has the value " << texture->GetComponent(i, 0) << " at "
+                                     << (points ? "point " : "cell ") << i << "; texture values must be finite.");
+      return nullptr;
     }
   }
+  return texture;
+}
 
-  // ---- paint
-  const Eigen::VectorXd painted = mdcore::paint(old,
-    target,
-    selected,
-    distance,
+bool vtkPaintStiffness::ComputeDistances(Stroke& s)
+{
+  if (!s.selection || !(this->Falloff > 0.0))
+  {
+    return true; // no falloff: a hard edge
+  }
+  Eigen::VectorXd D;
+  this->SetProgressShiftScale(0.55, 0.4);
+  const mdcore::Report report =
+    mdcore::surface_distance_from_faces(s.V, s.tris.faces, s.selectedTriangles, this->Falloff, D, ProgressOf(this));
+  this->SetProgressShiftScale(0.0, 1.0);
+  if (report.aborted || this->CheckAbort())
+  {
+    s.aborted = true;
+    return false;
+  }
+  if (!report.ok)
+  {
+    vtkErrorMacro(<< report.error);
+    return false;
+  }
+  s.distance = s.cells ? CellDistances(s.unwelded, s.tris.weld, D, s.input->GetNumberOfCells()) : std::move(D);
+  return true;
+}
+
+bool vtkPaintStiffness::PaintValues(Stroke& s)
+{
+  s.painted = mdcore::paint(s.old,
+    s.target,
+    s.selected,
+    s.distance,
     this->Falloff,
     static_cast<mdcore::PaintMode>(this->Mode),
     static_cast<mdcore::FalloffBlend>(this->FalloffBlend));
-  const vtkIdType bad = FirstNonPositive(painted);
+  const vtkIdType bad = FirstNonPositive(s.painted);
   if (bad >= 0)
   {
-    vtkErrorMacro("Painting '" << name << "' gives " << painted[bad] << " at " << where << " "
-                               << (cells ? bad : weld.firstPoint[bad]) << " (old value " << old[bad] << ", target "
-                               << target[bad] << "): the result must be a finite number > 0.");
-    return 0;
+    vtkErrorMacro("Painting '" << s.name << "' gives " << s.painted[bad] << " at " << (s.cells ? "cell" : "point")
+                               << " " << (s.cells ? bad : s.tris.weld.firstPoint[bad]) << " (old value " << s.old[bad]
+                               << ", target " << s.target[bad] << "): the result must be a finite number > 0.");
+    return false;
   }
+  return true;
+}
 
-  output->ShallowCopy(input);
+void vtkPaintStiffness::WriteOutput(const Stroke& s, vtkPolyData* output)
+{
+  output->ShallowCopy(s.input);
   // Cells as painted; points: every point of a vertex gets the vertex's value.
-  const auto scatter = [&](vtkDoubleArray* a, const Eigen::VectorXd& values)
+  const auto scatter = [&s](const char* name, const Eigen::VectorXd& values)
   {
-    a->SetNumberOfTuples(kIn);
-    for (vtkIdType i = 0; i < kIn; ++i)
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name);
+    a->SetNumberOfTuples(s.kIn);
+    for (vtkIdType i = 0; i < s.kIn; ++i)
     {
-      a->SetValue(i, values[cells ? i : weld.vertexOfPoint[i]]);
+      a->SetValue(i, values[s.cells ? i : s.tris.weld.vertexOfPoint[i]]);
     }
+    return a;
   };
-  vtkNew<vtkDoubleArray> array;
-  array->SetName(name.c_str());
-  scatter(array, painted);
-  vtkDataSetAttributes* outData = cells ? static_cast<vtkDataSetAttributes*>(output->GetCellData())
-                                        : static_cast<vtkDataSetAttributes*>(output->GetPointData());
-  outData->RemoveArray(name.c_str());
-  outData->AddArray(array);
-  outData->SetActiveScalars(name.c_str());
+  vtkDataSetAttributes* outData = s.cells ? static_cast<vtkDataSetAttributes*>(output->GetCellData())
+                                          : static_cast<vtkDataSetAttributes*>(output->GetPointData());
+  outData->RemoveArray(s.name.c_str());
+  outData->AddArray(scatter(s.name.c_str(), s.painted));
+  outData->SetActiveScalars(s.name.c_str());
   if (this->OutputGirth && this->Source == GIRTH)
   {
-    vtkNew<vtkDoubleArray> g;
-    g->SetName("Girth");
-    scatter(g, girthOut);
-    outData->AddArray(g);
+    outData->AddArray(scatter("Girth", s.girth));
   }
-  this->UpdateProgress(1.0);
-  return 1;
 }
 
 void vtkPaintStiffness::PrintSelf(ostream& os, vtkIndent indent)

@@ -60,6 +60,8 @@
 
 #include <memory> // for std::unique_ptr
 
+class vtkDataArray;
+
 class VTKMATERIALDEFORMFILTERS_EXPORT vtkPaintStiffness : public vtkPolyDataAlgorithm
 {
 public:
@@ -247,6 +249,38 @@ protected:
 private:
   vtkPaintStiffness(const vtkPaintStiffness&) = delete;
   void operator=(const vtkPaintStiffness&) = delete;
+
+  ///@{
+  /**
+   * The steps of RequestData, in order. Each reads what the earlier steps left in the Stroke
+   * (one execution's data, vtkPaintStiffness.cxx) and adds its own result; false stops the
+   * execution: an error (reported) or, with Stroke::aborted, an abort.
+   * - CheckInput: a non-empty input and valid parameters.
+   * - TriangulateAndWeld: the triangles (in range, on finite points), welded into vertices,
+   *   the vertex positions and the number of painted elements.
+   * - ReadSelection: the selected triangles, and the painted elements they select.
+   * - ReadExistingValues: the values under the stroke (the array, or DefaultValue).
+   * - ComputeTarget: the stroke's value per element, from Value, the girth (GirthTarget,
+   *   UpdateGirth: the cached girth per vertex) or the texture (TextureTarget, ReadTextureArray:
+   *   the validated TextureArray and its association).
+   * - ComputeDistances: the distance from the selection along the surface (with a falloff).
+   * - PaintValues: the painted values, each finite and > 0.
+   * - WriteOutput: the input with the painted array (and "Girth").
+   */
+  struct Stroke;
+  bool CheckInput(vtkPolyData* input);
+  bool TriangulateAndWeld(Stroke& s);
+  bool ReadSelection(Stroke& s);
+  bool ReadExistingValues(Stroke& s);
+  bool ComputeTarget(Stroke& s);
+  bool GirthTarget(Stroke& s);
+  bool UpdateGirth(Stroke& s);
+  bool TextureTarget(Stroke& s);
+  vtkDataArray* ReadTextureArray(vtkPolyData* input, int& association);
+  bool ComputeDistances(Stroke& s);
+  bool PaintValues(Stroke& s);
+  void WriteOutput(const Stroke& s, vtkPolyData* output);
+  ///@}
 };
 
 #endif
