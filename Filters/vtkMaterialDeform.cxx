@@ -337,17 +337,13 @@ bool vtkMaterialDeform::TriangulateInput(vtkPolyData* input)
                                                                      << " lines): nothing to deform.");
     return false;
   }
-  for (int f = 0; f < m; ++f)
+  Eigen::Index f = 0;
+  int c = 0;
+  if (FindPointBeyond(T.faces, input->GetNumberOfPoints(), f, c))
   {
-    for (int c = 0; c < 3; ++c)
-    {
-      if (T.faces(f, c) < 0 || T.faces(f, c) >= input->GetNumberOfPoints())
-      {
-        vtkErrorMacro("Cell " << T.cellOfTriangle[f] << " uses point " << T.faces(f, c) << " beyond the "
-                              << input->GetNumberOfPoints() << " points.");
-        return false;
-      }
-    }
+    vtkErrorMacro("Cell " << T.cellOfTriangle[f] << " uses point " << T.faces(f, c) << " beyond the "
+                          << input->GetNumberOfPoints() << " points.");
+    return false;
   }
   if (T.numTriangulated > 0)
   {
