@@ -482,7 +482,7 @@ bool vtkLearnStiffness::ReadReference(Pass& pass)
   {
     return this->Fail(pass, error);
   }
-  I.tris = vtkMaterialDeformDetail::Triangulate(reference); // in point ids: an identity welding
+  I.tris = vtkMaterialDeformDetail::Triangulate(reference); // in point ids, welded below
   I.faces = I.tris.faces;
   I.cellOffset = reference->GetNumberOfVerts() + reference->GetNumberOfLines();
   if (I.faces.rows() == 0)
@@ -505,8 +505,8 @@ bool vtkLearnStiffness::ReadReference(Pass& pass)
       "No poses: connect at least one pose to the Poses input (several connections, or one source with time "
       "steps).");
   }
-  // Read while the welding is still the identity: every point (see Internals::learnFaces).
-  pass.rest = vtkMaterialDeformDetail::VertexPositions(reference->GetPoints(), I.tris.weld);
+  // Every point, before the welding (see Internals::learnFaces).
+  pass.rest = vtkMaterialDeformDetail::PointPositions(reference->GetPoints());
   return this->WeldReference(pass) && this->BeginLearner(pass);
 }
 
@@ -615,7 +615,7 @@ bool vtkLearnStiffness::ReadPose(Pass& pass, int index, int count)
   {
     return this->Fail(pass, error);
   }
-  const vtkMaterialDeformDetail::Triangulation tris = vtkMaterialDeformDetail::Triangulate(pose); // identity welding
+  const vtkMaterialDeformDetail::Triangulation tris = vtkMaterialDeformDetail::Triangulate(pose); // in point ids
   const vtkIdType offset = pose->GetNumberOfVerts() + pose->GetNumberOfLines();
   error = TriangleMismatch(name, tris.faces, offset, I.faces, I.cellOffset);
   if (!error.empty())
@@ -623,14 +623,13 @@ bool vtkLearnStiffness::ReadPose(Pass& pass, int index, int count)
     return this->Fail(pass, error);
   }
   const double base = static_cast<double>(index) / count;
-  const mdcore::Report report =
-    I.learner.add_pose(vtkMaterialDeformDetail::VertexPositions(pose->GetPoints(), tris.weld),
-      name,
-      [&](double f)
-      {
-        this->UpdateProgress(0.9 * (base + f / count));
-        return !this->CheckAbort();
-      });
+  const mdcore::Report report = I.learner.add_pose(vtkMaterialDeformDetail::PointPositions(pose->GetPoints()),
+    name,
+    [&](double f)
+    {
+      this->UpdateProgress(0.9 * (base + f / count));
+      return !this->CheckAbort();
+    });
   if (report.aborted || this->CheckAbort())
   {
     pass.aborted = true;

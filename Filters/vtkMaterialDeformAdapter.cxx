@@ -304,16 +304,29 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   }
 }
 
+mdcore::Points PointPositions(vtkPoints* points)
+{
+  const Eigen::Index n = points->GetNumberOfPoints();
+  if (vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData()))
+  {
+    return Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
+  }
+  mdcore::Points xyz(n, 3);
+  for (Eigen::Index p = 0; p < n; ++p)
+  {
+    points->GetPoint(p, xyz.row(p).data());
+  }
+  return xyz;
+}
+
 mdcore::Points VertexPositions(vtkPoints* points, const Welding& weld)
 {
+  if (weld.identity)
+  {
+    return PointPositions(points);
+  }
   const Eigen::Index n = weld.NumberOfVertices();
   mdcore::Points rest(n, 3);
-  vtkDoubleArray* coords = vtkDoubleArray::SafeDownCast(points->GetData());
-  if (coords && weld.identity)
-  {
-    rest = Eigen::Map<const mdcore::Points>(coords->GetPointer(0), n, 3);
-    return rest;
-  }
   vtkDataArray* data = points->GetData();
   for (Eigen::Index v = 0; v < n; ++v)
   {

@@ -76,6 +76,9 @@ std::vector<mdcore::Attachment> SplitFreeComponents(mdcore::DeformProblem& probl
   mdcore::IdSample& followed,
   mdcore::IdSample& stranded);
 
+/// #points by 3: every point's position, unwelded.
+mdcore::Points PointPositions(vtkPoints* points);
+
 /// #vertices by 3 rest positions: each vertex at its first point.
 mdcore::Points VertexPositions(vtkPoints* points, const Welding& weld);
 
