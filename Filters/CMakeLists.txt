@@ -5,6 +5,11 @@ set(classes
   vtkPaintStiffness)
 vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}
-  SOURCES vtkMaterialDeformAdapter.cxx vtkMaterialDeformParallel.cxx
-  PRIVATE_HEADERS vtkMaterialDeformAdapter.h vtkMaterialDeformParallel.h)
+  SOURCES
+    vtkMaterialDeformAdapter.cxx
+    vtkMaterialDeformParallelGather.cxx
+    vtkMaterialDeformParallelScatter.cxx
+    vtkMaterialDeformParallelDeform.cxx
+    vtkMaterialDeformParallelLearn.cxx
+  PRIVATE_HEADERS vtkMaterialDeformAdapter.h vtkMaterialDeformParallel.h vtkMaterialDeformParallelMesh.h)
 vtk_module_link(MaterialDeform::Filters PRIVATE MaterialDeformCore)

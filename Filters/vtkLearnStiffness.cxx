@@ -174,8 +174,8 @@ struct vtkLearnStiffness::Internals
   /// learner gets every input point (the others are unused), so its messages and its point
   /// and dual-edge numbering are in input point ids.
   mdcore::Faces learnFaces;
-  vtkMaterialDeformParallel::LearnState parallel; // MPI: the gathered reference (rank 0)
-  bool serialPass = false;                        // MPI: rank 0 runs the serial pass on it
+  mdparallel::LearnState parallel; // MPI: the gathered reference (rank 0)
+  bool serialPass = false;         // MPI: rank 0 runs the serial pass on it
 };
 
 vtkLearnStiffness::vtkLearnStiffness()
@@ -279,7 +279,7 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
   // The learned fields are global (percentile, max). With a parallel controller every rank keeps
   // its own piece and rank 0 learns on the gathered mesh (RequestData). Without one, a request
   // for a piece still gets the whole input (rank 0 of a piece request learns).
-  if (!vtkMaterialDeformParallel::IsParallel(this->Controller))
+  if (!mdparallel::IsParallel(this->Controller))
   {
     vtkMaterialDeformDetail::RequestWholeInput(inputVector, 2);
   }
@@ -303,7 +303,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   vtkInformationVector* outputVector)
 {
   Internals& I = *this->Internal;
-  if (vtkMaterialDeformParallel::IsParallel(this->Controller) && !I.serialPass)
+  if (mdparallel::IsParallel(this->Controller) && !I.serialPass)
   {
     // MPI: gather the pieces, learn on rank 0 (this function, serially), scatter the fields.
     this->PassRequested = false;
@@ -312,15 +312,19 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
       I.serialPass = true;
       const int result = this->RequestData(r, in, out);
       I.serialPass = false;
-      return result;
+      return mdparallel::LearnPass{ result, { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned } };
     };
-    return I.parallel.Execute(this,
+    const mdparallel::LearnPass pass = I.parallel.Execute(this,
       this->Controller,
       request,
       inputVector,
       outputVector,
       serial,
       { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
+    this->CurrentTimeIndex = pass.sequence.currentTimeIndex;
+    this->InSequence = pass.sequence.inSequence;
+    this->NumberOfPosesLearned = pass.sequence.posesLearned;
+    return pass.result;
   }
   vtkPolyData* reference = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);

@@ -77,7 +77,7 @@ using namespace vtkMaterialDeformDetail;
 
 vtkMaterialDeform::vtkMaterialDeform()
   : Internal(new Internals)
-  , Parallel(new vtkMaterialDeformParallel::DeformState)
+  , Parallel(new mdparallel::DeformState)
 {
   this->SetNumberOfInputPorts(3);
   this->AnchorCentroids = vtkSmartPointer<vtkDoubleArray>::New();
@@ -267,15 +267,15 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   std::sort(key.pinned.begin(), key.pinned.end());
   key.pinned.erase(std::unique(key.pinned.begin(), key.pinned.end()), key.pinned.end());
 
-  if (vtkMaterialDeformParallel::IsParallel(this->Controller))
+  if (mdparallel::IsParallel(this->Controller))
   {
     // MPI: one global solve on rank 0 over every rank's piece; see vtkMaterialDeformParallel.h.
-    std::vector<vtkMaterialDeformParallel::ArrayChoice> arrays = key.arrayChoices;
+    std::vector<mdparallel::ArrayChoice> arrays = key.arrayChoices;
     if (!key.anchorArray.empty())
     {
       arrays.emplace_back(key.anchorArray, vtkDataObject::FIELD_ASSOCIATION_CELLS);
     }
-    vtkMaterialDeformParallel::DeformSteps steps;
+    mdparallel::DeformSteps steps;
     steps.prepare = [this](vtkPolyData* mesh, vtkSelection* s, vtkInformationVector** in)
     { return this->Prepare(mesh, s, in); };
     steps.deform = [this](vtkPolyData* mesh, vtkPolyData* out) { return this->Deform(mesh, out); };

@@ -53,7 +53,7 @@
 class vtkDoubleArray;
 class vtkMultiProcessController;
 class vtkSelection;
-namespace vtkMaterialDeformParallel
+namespace mdparallel
 {
 class DeformState;
 }
@@ -406,7 +406,7 @@ protected:
 private:
   struct Internals;
   std::unique_ptr<Internals> Internal;
-  std::unique_ptr<vtkMaterialDeformParallel::DeformState> Parallel; // MPI: the global mesh (rank 0)
+  std::unique_ptr<mdparallel::DeformState> Parallel; // MPI: the global mesh (rank 0)
 
   vtkMaterialDeform(const vtkMaterialDeform&) = delete;
   void operator=(const vtkMaterialDeform&) = delete;

@@ -767,4 +767,49 @@ int NumberOfTimeSteps(vtkInformationVector* poses)
   vtkInformation* info = poses->GetInformationObject(0);
   return info->Has(SDDP::TIME_STEPS()) ? info->Length(SDDP::TIME_STEPS()) : 0;
 }
+
+// ---- The selection rule on one rank's piece (the parallel path)
+
+bool MarksPoints(vtkSelectionNode* node)
+{
+  // vtkExtractSelection turns a point selection of containing cells into a cell selection.
+  vtkInformation* properties = node->GetProperties();
+  return node->GetFieldType() == vtkSelectionNode::POINT && !(properties->Has(vtkSelectionNode::CONTAINING_CELLS()) &&
+                                                              properties->Get(vtkSelectionNode::CONTAINING_CELLS()));
+}
+
+std::vector<char> SelectedPointsOrCells(vtkPolyData* piece, vtkSelectionNode* node, bool onPoints)
+{
+  Triangulation tris;
+  if (onPoints)
+  {
+    // One triangle (p, p, p) per point, unwelded: SelectedTriangles selects it when the node
+    // marks point p. vtkExtractSelection marks points only then, so no cell is read.
+    const vtkIdType n = piece->GetNumberOfPoints();
+    tris.faces.resize(n, 3);
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      tris.faces.row(p).setConstant(static_cast<int>(p));
+    }
+    tris.cellOfTriangle.assign(static_cast<size_t>(n), -1);
+    WeldPoints(piece, false, 0.0, tris);
+  }
+  else
+  {
+    tris = Triangulate(piece);
+  }
+  std::vector<char> selected;
+  std::string error; // one that cannot be applied selects nothing, which rank 0 reports
+  SelectedTriangles(piece, node, tris, selected, error);
+  if (onPoints)
+  {
+    return selected;
+  }
+  std::vector<char> cells(static_cast<size_t>(piece->GetNumberOfCells()), 0);
+  for (size_t f = 0; f < selected.size(); ++f)
+  {
+    cells[tris.cellOfTriangle[f]] |= selected[f];
+  }
+  return cells;
+}
 } // namespace vtkMaterialDeformDetail

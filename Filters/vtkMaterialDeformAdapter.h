@@ -143,6 +143,19 @@ void RequestWholeInput(vtkInformationVector** inputVector, int numPorts);
 /// Temporal mode of a pose port: its number of time steps when it has exactly one connection
 /// whose source has time steps, else 0.
 int NumberOfTimeSteps(vtkInformationVector* poses);
+
+// ---- The selection rule on one rank's piece (the parallel path)
+
+/// True when vtkExtractSelection marks a node's points (a point selection, unless of the
+/// cells containing them), which SelectedTriangles then reads; else it marks cells or nothing.
+bool MarksPoints(vtkSelectionNode* node);
+
+/// One piece's flags of one selection node, from SelectedTriangles, for the parallel path to
+/// gather onto the whole mesh by global point or cell id and select from there again: per
+/// point if `onPoints` (MarksPoints: the points the node marks, so that on the whole mesh
+/// SelectedTriangles joins welded points), else per cell (set when SelectedTriangles selects
+/// the cell's triangles).
+std::vector<char> SelectedPointsOrCells(vtkPolyData* piece, vtkSelectionNode* node, bool onPoints);
 } // namespace vtkMaterialDeformDetail
 
 #endif

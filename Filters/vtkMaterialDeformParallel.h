@@ -8,76 +8,25 @@
 // collectives (Gather, GatherV, ScatterV, Broadcast, AllReduce), and every rank takes part in
 // the same collectives in the same order on every path (success, error, abort).
 //
-// Global mesh (rank 0):
-// - points: the union of the pieces' points, merged by global point id (the input's point
-//   GlobalIds if every rank has them, else vtkGenerateGlobalIds, which merges coincident
-//   points), in increasing global id order;
-// - cells: vertices, then lines, then polygons, then strips (vtkPolyData's own cell order);
-//   within each, rank order, then the rank's local order. Ghost cells (vtkGhostType
-//   DUPLICATECELL) are left out (their owner sends them); on output a ghost cell takes the
-//   values of the owned cell with the same global points.
+// The global mesh, its gather and the scatter of the results are shared
+// (vtkMaterialDeformParallelMesh.h); the two protocols are vtkMaterialDeformParallelDeform.cxx
+// (DeformState) and vtkMaterialDeformParallelLearn.cxx (LearnState), each with its sequence
+// of collectives in its header comment.
 #ifndef vtkMaterialDeformParallel_h
 #define vtkMaterialDeformParallel_h
 
+#include "vtkMaterialDeformParallelMesh.h"
+
 #include "vtkNew.h"
-#include "vtkSmartPointer.h"
-#include "vtkType.h"
 
 #include <functional>
-#include <string>
-#include <utility>
-#include <vector>
 
 class vtkInformation;
 class vtkInformationVector;
-class vtkMultiProcessController;
-class vtkObject;
-class vtkPolyData;
 class vtkSelection;
 
-namespace vtkMaterialDeformParallel
+namespace mdparallel
 {
-/// True when `controller` runs more than one process.
-bool IsParallel(vtkMultiProcessController* controller);
-
-/// (name, vtkDataObject::FIELD_ASSOCIATION_POINTS or _CELLS) of an array a filter reads.
-using ArrayChoice = std::pair<std::string, int>;
-
-/// The pieces of every rank, assembled on rank 0.
-struct Assembly
-{
-  vtkSmartPointer<vtkPolyData> mesh;               ///< rank 0: the global mesh
-  std::vector<std::vector<vtkIdType>> pointOfRank; ///< rank 0: per rank, global point of each local point
-  std::vector<std::vector<vtkIdType>> cellOfRank;  ///< rank 0: per rank, global cell of each local cell (-1: none)
-  vtkIdType localPoints = 0;                       ///< every rank: its piece's point count
-  vtkIdType localCells = 0;                        ///< every rank: its piece's cell count
-};
-
-/// Collective. Gathers every rank's `input` (points, cells, ghost flags and the arrays named
-/// in `arrays`, plus any point or cell array of `flags`, a polydata holding only per-point or
-/// per-cell flag arrays of `input`, may be null) to rank 0 and assembles it there (see above).
-/// `localOk` false: this rank already reported an error. Returns the collective outcome on
-/// every rank; on false rank 0 has reported why.
-bool GatherMesh(vtkObject* self,
-  vtkMultiProcessController* controller,
-  vtkPolyData* input,
-  const std::vector<ArrayChoice>& arrays,
-  vtkPolyData* flags,
-  bool localOk,
-  Assembly& assembly);
-
-/// Collective. Rank 0 broadcasts `ok`; if true, it sends every rank, for its own points and
-/// cells, the positions of `globalOut` (if `points`) and every point or cell array of
-/// `globalOut` that is not the same array object as in `assembly.mesh` (what the filter
-/// added or replaced); each rank writes them into `output` (a shallow copy of its input).
-/// Returns the broadcast `ok`.
-bool ScatterResult(vtkMultiProcessController* controller,
-  const Assembly& assembly,
-  vtkPolyData* globalOut,
-  bool ok,
-  bool points,
-  vtkPolyData* output);
-
 /// vtkMaterialDeform's serial steps, called on rank 0 with the global mesh.
 struct DeformSteps
 {
@@ -107,36 +56,58 @@ public:
     int& numAnchors);
 
 private:
+  /// Collective: gathers the mesh and the selections, prepares on rank 0. Returns the
+  /// broadcast status: 1 prepared, 0 failed, 2 aborted.
+  int Prepare(vtkObject* self,
+    vtkMultiProcessController* controller,
+    vtkPolyData* input,
+    vtkSelection* selection,
+    vtkSelection* region,
+    const std::vector<ArrayChoice>& arrays,
+    const DeformSteps& steps,
+    int& numAnchors);
+
   Assembly Mesh;
   vtkSmartPointer<vtkSelection> Selection, Region;
 };
+
+/// vtkLearnStiffness's temporal-sequence state (CurrentTimeIndex, InSequence,
+/// NumberOfPosesLearned): rank 0's serial pass changes it, and every rank takes rank 0's.
+struct LearnSequence
+{
+  int currentTimeIndex = 0;
+  bool inSequence = false;
+  int posesLearned = 0;
+};
+
+/// A pass's RequestData return value and the sequence state after it.
+struct LearnPass
+{
+  int result = 0;
+  LearnSequence sequence;
+};
+
+/// The filter's serial RequestData, run on rank 0 with the global reference and poses.
+using SerialLearn = std::function<LearnPass(vtkInformation*, vtkInformationVector**, vtkInformationVector*)>;
 
 /// The parallel state of one vtkLearnStiffness.
 class LearnState
 {
 public:
-  /// The filter's state that rank 0's serial pass changes and the other ranks mirror.
-  struct Members
-  {
-    int& currentTimeIndex;
-    bool& inSequence;
-    int& posesLearned;
-  };
   /// Collective; called by RequestData on every rank (one call per pass of a temporal
-  /// sequence). `serial` runs the filter's serial RequestData on rank 0 with the global
-  /// reference and poses. Returns RequestData's return value.
-  int Execute(vtkObject* self,
+  /// sequence) with the filter's sequence state; the filter takes the returned one.
+  LearnPass Execute(vtkObject* self,
     vtkMultiProcessController* controller,
     vtkInformation* request,
     vtkInformationVector** inputVector,
     vtkInformationVector* outputVector,
-    const std::function<int(vtkInformation*, vtkInformationVector**, vtkInformationVector*)>& serial,
-    Members members);
+    const SerialLearn& serial,
+    LearnSequence sequence);
 
 private:
   Assembly Reference;
   vtkNew<vtkPolyData> GlobalOutput, GlobalEdges;
 };
-} // namespace vtkMaterialDeformParallel
+} // namespace mdparallel
 
 #endif
