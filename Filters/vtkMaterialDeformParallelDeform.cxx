@@ -8,11 +8,11 @@
 // | step | collective           | who sends  | who receives | what data                                              |
 // |------|----------------------|------------|--------------|--------------------------------------------------------|
 // | 1    | AllReduce (MAX)      | every rank | every rank   | 1 int: this rank's cache key changed                   |
-// |      | steps 2-8 only if step 1 gave 1 (re-prepare)                                                             |
+// |      | steps 2-8 only if step 1 gave 1 (re-prepare)                                                              |
 // | 2 G  | AllReduce (MIN)      | every rank | every rank   | 1 int: the piece has point GlobalIds, or no points     |
 // | 3 G  | AllReduce (SUM)      | every rank | every rank   | 1 int: the piece has points                            |
-// | 4 G  | AllReduce (MIN)      | every rank | every rank   | 6 doubles: the piece's bounds; only if step 2 gave 0   |
-// |      |                      |            |              | and step 3 more than 1                                 |
+// | 4 G  | AllReduce (MIN)      | every rank | every rank   | 6 doubles: min x, y, z, -max x, y, z of the piece;     |
+// |      |                      |            |              | only if step 2 gave 0 and step 3 more than 1           |
 // | 5 G  | vtkGenerateGlobalIds | every rank | every rank   | its own collectives (merged point ids); as step 4      |
 // | 6 G  | Gather               | every rank | rank 0       | vtkPolyData: the piece's points, cells, global point   |
 // |      |                      |            |              | ids, the arrays the filter reads, the selection flags, |

@@ -62,16 +62,16 @@ int AttributeType(const ArrayChoice& choice)
 std::vector<vtkIdType> GeneratedPointIds(vtkMultiProcessController* controller, vtkPolyData* input)
 {
   const vtkIdType n = input ? input->GetNumberOfPoints() : 0;
-  double local[6] = {
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX
-  };
+  // min x, y, z and -max x, y, z, so that one MIN reduction gives the global box (an empty
+  // piece keeps VTK_DOUBLE_MAX, which the reduction ignores).
+  double local[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
   for (vtkIdType p = 0; p < n; ++p)
   {
     const double* x = input->GetPoint(p);
     for (int c = 0; c < 3; ++c)
     {
       local[c] = std::min(local[c], x[c]);
-      local[3 + c] = std::max(local[3 + c], -x[c]);
+      local[3 + c] = std::min(local[3 + c], -x[c]);
     }
   }
   double global[6], diagonal2 = 0.0;

@@ -8,17 +8,17 @@
 // Collectives of one pass, in order (G: inside GatherMesh, S: inside ScatterResult):
 // | step | collective           | who sends  | who receives | what data                                              |
 // |------|----------------------|------------|--------------|--------------------------------------------------------|
-// |      | steps 1-6 only on the first pass (no time steps, or time index 0)                                        |
+// |      | steps 1-6 only on the first pass (no time steps, or time index 0)                                         |
 // | 1 G  | AllReduce (MIN)      | every rank | every rank   | 1 int: the reference piece has point GlobalIds, or no  |
 // |      |                      |            |              | points                                                 |
 // | 2 G  | AllReduce (SUM)      | every rank | every rank   | 1 int: the reference piece has points                  |
-// | 3 G  | AllReduce (MIN)      | every rank | every rank   | 6 doubles: the piece's bounds; only if step 1 gave 0   |
-// |      |                      |            |              | and step 2 more than 1                                 |
+// | 3 G  | AllReduce (MIN)      | every rank | every rank   | 6 doubles: min x, y, z, -max x, y, z of the piece;     |
+// |      |                      |            |              | only if step 1 gave 0 and step 2 more than 1           |
 // | 4 G  | vtkGenerateGlobalIds | every rank | every rank   | its own collectives (merged point ids); as step 3      |
 // | 5 G  | Gather               | every rank | rank 0       | vtkPolyData: the reference piece's points, cells,      |
 // |      |                      |            |              | global point ids, ghost flags, and a status int        |
 // | 6 G  | Broadcast            | rank 0     | every rank   | 1 int: the global reference was assembled; 0 ends here |
-// |      | steps 7-8 once per pose of the pass: the time step's, or each connection's in order                      |
+// |      | steps 7-8 once per pose of the pass: the time step's, or each connection's in order                       |
 // | 7    | AllReduce (MIN)      | every rank | every rank   | 1 int: the pose piece fits the reference piece; 0 ends |
 // |      |                      |            |              | here                                                   |
 // | 8    | GatherV              | every rank | rank 0       | doubles: the pose piece's points (3 per point)         |
