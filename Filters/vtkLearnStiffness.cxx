@@ -228,8 +228,8 @@ struct vtkLearnStiffness::Internals
   /// learner gets every input point (the others are unused), so its messages and its point
   /// and dual-edge numbering are in input point ids.
   mdcore::Faces learnFaces;
-  vtkMaterialDeformParallel::LearnState parallel; // MPI: the gathered reference (rank 0)
-  bool serialPass = false;                        // MPI: rank 0 runs the serial pass on it
+  mdparallel::LearnState parallel; // MPI: the gathered reference (rank 0)
+  bool serialPass = false;         // MPI: rank 0 runs the serial pass on it
 };
 
 vtkLearnStiffness::vtkLearnStiffness()
@@ -321,7 +321,7 @@ int vtkLearnStiffness::RequestUpdateExtent(vtkInformation*,
   // The learned fields are global (percentile, max). With a parallel controller every rank keeps
   // its own piece and rank 0 learns on the gathered mesh (RequestData). Without one, a request
   // for a piece still gets the whole input (rank 0 of a piece request learns).
-  if (!vtkMaterialDeformParallel::IsParallel(this->Controller))
+  if (!mdparallel::IsParallel(this->Controller))
   {
     vtkMaterialDeformDetail::RequestWholeInput(inputVector, 2);
   }
@@ -359,7 +359,7 @@ int vtkLearnStiffness::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  if (vtkMaterialDeformParallel::IsParallel(this->Controller) && !this->Internal->serialPass)
+  if (mdparallel::IsParallel(this->Controller) && !this->Internal->serialPass)
   {
     return this->RequestDataParallel(request, inputVector, outputVector);
   }
@@ -406,15 +406,19 @@ int vtkLearnStiffness::RequestDataParallel(vtkInformation* request,
     I.serialPass = true;
     const int result = this->RequestData(r, in, out);
     I.serialPass = false;
-    return result;
+    return mdparallel::LearnPass{ result, { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned } };
   };
-  return I.parallel.Execute(this,
+  const mdparallel::LearnPass pass = I.parallel.Execute(this,
     this->Controller,
     request,
     inputVector,
     outputVector,
     serial,
     { this->CurrentTimeIndex, this->InSequence, this->NumberOfPosesLearned });
+  this->CurrentTimeIndex = pass.sequence.currentTimeIndex;
+  this->InSequence = pass.sequence.inSequence;
+  this->NumberOfPosesLearned = pass.sequence.posesLearned;
+  return pass.result;
 }
 
 int vtkLearnStiffness::VisitStepsOnly(Pass& pass)

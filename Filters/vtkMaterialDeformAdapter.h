@@ -157,6 +157,19 @@ bool IsLaterPiece(vtkInformationVector* outputVector);
 /// The first triangle corner (face, corner) naming a point outside [0, numPoints); false if
 /// every corner is a point of the input.
 bool FindPointBeyond(const mdcore::Faces& faces, vtkIdType numPoints, Eigen::Index& face, int& corner);
+
+// ---- The selection rule on one rank's piece (the parallel path)
+
+/// True when vtkExtractSelection marks a node's points (a point selection, unless of the
+/// cells containing them), which SelectedTriangles then reads; else it marks cells or nothing.
+bool MarksPoints(vtkSelectionNode* node);
+
+/// One piece's flags of one selection node, from SelectedTriangles, for the parallel path to
+/// gather onto the whole mesh by global point or cell id and select from there again: per
+/// point if `onPoints` (MarksPoints: the points the node marks, so that on the whole mesh
+/// SelectedTriangles joins welded points), else per cell (set when SelectedTriangles selects
+/// the cell's triangles).
+std::vector<char> SelectedPointsOrCells(vtkPolyData* piece, vtkSelectionNode* node, bool onPoints);
 } // namespace vtkMaterialDeformDetail
 
 #endif
