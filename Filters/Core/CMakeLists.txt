@@ -5,10 +5,12 @@ add_library(MaterialDeformCore STATIC
   DragSolver.cxx
   DualGraph.cxx
   Girth.cxx
+  KernelDispatch.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
   Paint.cxx
   PrincipalAxes.cxx
+  RhsKernels.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
   Stiffness.cxx
@@ -19,12 +21,13 @@ set_target_properties(MaterialDeformCore PROPERTIES POSITION_INDEPENDENT_CODE ON
 target_compile_features(MaterialDeformCore PUBLIC cxx_std_17)
 target_include_directories(MaterialDeformCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(MaterialDeformCore PUBLIC Eigen3::Eigen)
-# The factorization's dense kernels once more for AVX2 + FMA, chosen at run time by CPU.
+# The dense kernels (factorization, right-hand side) once more for AVX2 + FMA, chosen at run time
+# by CPU (KernelDispatch.cxx).
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx2 -mfma" MATERIALDEFORM_COMPILER_HAS_AVX2)
 if (MATERIALDEFORM_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  target_sources(MaterialDeformCore PRIVATE SupernodalKernelsAVX2.cxx)
-  set_source_files_properties(SupernodalKernelsAVX2.cxx PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  target_sources(MaterialDeformCore PRIVATE SupernodalKernelsAVX2.cxx RhsKernelsAVX2.cxx)
+  set_source_files_properties(SupernodalKernelsAVX2.cxx RhsKernelsAVX2.cxx PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   target_compile_definitions(MaterialDeformCore PRIVATE MDCORE_HAVE_AVX2_KERNELS)
 endif ()
 if (MATERIALDEFORM_USE_CHOLMOD)

@@ -699,7 +699,7 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
   std::vector<double> work;
   this->inverseDiagonal.resize(static_cast<size_t>(n));
   double minPivot = INFINITY, maxPivot = 0.0;
-  const kernels::Table& K = kernels::kernels();
+  const kernels::FactorTable& K = kernels::factor_kernels();
   for (int J = 0; J < ns; ++J)
   {
     const int f = this->super[J], l = this->super[J + 1], s = l - f;
@@ -862,7 +862,7 @@ struct SparseSPDSolver::Impl
       F.valueStart.data(),
       F.value.get(),
       F.inverseDiagonal.data() };
-    kernels::kernels().solve3(view, y, y + 4 * n);
+    kernels::factor_kernels().solve3(view, y, y + 4 * n);
     for (Eigen::Index k = 0; k < n; ++k)
     {
       scatter(order[k], y + 4 * k);

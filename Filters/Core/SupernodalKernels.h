@@ -1,13 +1,15 @@
 // Dense kernels of the built-in supernodal Cholesky factorization and of its fused 3-column
-// back-substitution, on raw column-major arrays; and the batched Rodrigues coefficients of an
-// interactive update.
+// back-substitution, on raw column-major arrays.
 //
 // The same source (SupernodalKernels.inc) is compiled twice: for the baseline instruction set,
 // and, on x86-64 compilers that can, once more with AVX2 + FMA (SupernodalKernelsAVX2.cxx);
-// kernels() picks the AVX2 set at run time when the processor has it. The AVX2 copy renames
-// Eigen's namespace so that no template instantiated with AVX2 can be merged with (and then
-// run in place of) a baseline one.
+// factor_kernels() picks the AVX2 set at run time when the processor has it (KernelDispatch.h).
+// The AVX2 copy renames Eigen's namespace so that no template instantiated with AVX2 can be
+// merged with (and then run in place of) a baseline one.
 #pragma once
+
+#include "KernelDispatch.h"
+#include "RhsKernels.h"
 
 #include <cstddef>
 
@@ -27,7 +29,7 @@ struct FactorView
   const double* inverseDiagonal;    ///< 1 / L_jj
 };
 
-struct Table
+struct FactorTable
 {
   const char* name;
   /// C (m by n, column-major, leading dimension m) = A B^T, A: m by k (leading dimension
@@ -40,38 +42,28 @@ struct Table
   void (*solve_right_transposed)(int m, int s, const double* L, double* B, int ld);
   /// y (#columns by 4, row-major, in pivot order) <- (L L^T)^-1 y; Y: scratch of 4 maxRows.
   void (*solve3)(const FactorView& F, double* y, double* Y);
-  /// For i < count, theta2 = |r|^2 of a rotation vector r: the coefficients of
-  /// R = I + a [r]x + b [r]x^2 (those of rotation_from_vector() in Transforms.cxx, up to
-  /// rounding; the AVX2 set evaluates sin and cos four at a time).
-  void (*rotation_coefficients)(const double* theta2, double* a, double* b, int count);
-  /// The position system's right-hand side, count <= FaceChunk faces: face i has rotation
-  /// vector (rx[i], ry[i], rz[i]), log scale logScale[i], psi-scaled rows g1, g2 of E+ in
-  /// gradient[0..5][i] (g1x, g1y, g1z, g2x, g2y, g2z), unknowns[3i..3i+2] of its points (-1:
-  /// fixed). With T g = s (g + a r x g + b r x (r x g)), adds -(T g1 + T g2), T g1, T g2 to the
-  /// rows (3 doubles each) of rhs of the three points.
-  void (*face_rhs)(int count,
-    const double* rx,
-    const double* ry,
-    const double* rz,
-    const double* logScale,
-    const double* const* gradient,
-    const int* unknowns,
-    double* rhs);
 };
 
-/// The largest count of face_rhs.
-constexpr int FaceChunk = 256;
-
-/// The kernels for this processor (AVX2 + FMA when available, else the baseline ones).
-const Table& kernels();
+/// The kernels of chosen_kernel_set().
+const FactorTable& factor_kernels();
+/// The kernels of one set; nullptr if it is not available().
+const FactorTable* factor_kernels(KernelSet set);
 
 namespace generic
 {
-extern const Table table;
+extern const FactorTable factor_table;
 }
 namespace avx2
 {
-extern const Table table;
+extern const FactorTable factor_table;
+}
+
+// Transitional: MaterialDeformer.cxx still reaches the right-hand-side kernels (RhsKernels.h)
+// through this header under their former names. Delete once it calls rhs_kernels().
+using Table = RhsTable;
+inline const Table& kernels()
+{
+  return rhs_kernels();
 }
 } // namespace kernels
 } // namespace mdcore

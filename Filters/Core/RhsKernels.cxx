@@ -1,0 +1,4 @@
+// The right-hand-side kernels for the baseline instruction set.
+#define MDCORE_KERNELS_NAMESPACE generic
+#define MDCORE_KERNELS_NAME "baseline"
+#include "RhsKernels.inc"
