@@ -8,6 +8,8 @@ add_library(MaterialDeformCore STATIC
   KernelDispatch.cxx
   LearnStiffness.cxx
   MaterialDeformer.cxx
+  NestedDissection.cxx
+  Ordering.cxx
   Paint.cxx
   PrincipalAxes.cxx
   RhsKernels.cxx
@@ -30,6 +32,12 @@ if (MATERIALDEFORM_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|
   set_source_files_properties(SupernodalKernelsAVX2.cxx RhsKernelsAVX2.cxx PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   target_compile_definitions(MaterialDeformCore PRIVATE MDCORE_HAVE_AVX2_KERNELS)
 endif ()
+
+# Solver backends: SolverBackend<Name>.cxx each, defining make_<name>_backend() (lower case) for
+# SparseSPDSolver::Backend::<Name>. The table SparseSPDSolver finds them in is generated from
+# this list, so a new backend is its file, its enumerator and its entry here (see
+# SolverBackend.h).
+set(MDCORE_SOLVER_BACKENDS Builtin SimplicialLDLT)
 if (MATERIALDEFORM_USE_CHOLMOD)
   find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
   find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
@@ -37,5 +45,18 @@ if (MATERIALDEFORM_USE_CHOLMOD)
   find_library(AMD_LIBRARY amd REQUIRED)
   target_include_directories(MaterialDeformCore PRIVATE "${CHOLMOD_INCLUDE_DIR}")
   target_link_libraries(MaterialDeformCore PRIVATE "${CHOLMOD_LIBRARY}" "${AMD_LIBRARY}")
-  target_compile_definitions(MaterialDeformCore PRIVATE MDCORE_HAVE_CHOLMOD)
+  list(APPEND MDCORE_SOLVER_BACKENDS Cholmod)
+  target_sources(MaterialDeformCore PRIVATE MinimumDegreeSuiteSparse.cxx)
+else ()
+  target_sources(MaterialDeformCore PRIVATE MinimumDegreeEigen.cxx)
 endif ()
+set(MDCORE_BACKEND_DECLARATIONS "")
+set(MDCORE_BACKEND_ENTRIES "")
+foreach (backend IN LISTS MDCORE_SOLVER_BACKENDS)
+  string(TOLOWER "${backend}" name)
+  target_sources(MaterialDeformCore PRIVATE "SolverBackend${backend}.cxx")
+  string(APPEND MDCORE_BACKEND_DECLARATIONS "std::unique_ptr<SolverBackend> make_${name}_backend();\n")
+  string(APPEND MDCORE_BACKEND_ENTRIES "  { SparseSPDSolver::Backend::${backend}, make_${name}_backend },\n")
+endforeach ()
+configure_file(SolverBackendTable.cxx.in "${CMAKE_CURRENT_BINARY_DIR}/SolverBackendTable.cxx" @ONLY)
+target_sources(MaterialDeformCore PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/SolverBackendTable.cxx")

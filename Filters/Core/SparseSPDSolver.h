@@ -4,6 +4,8 @@
 #include "MeshTypes.h"
 
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace mdcore
 {
@@ -11,8 +13,10 @@ namespace mdcore
 /// The default backend is built in: a fill-reducing ordering (AMD), a supernodal left-looking
 /// Cholesky factorization with dense (Eigen) kernels, and a fused 3-column back-substitution
 /// (x, y and z travel through the factor together in one pass, which is what makes an
-/// interactive update cheap). CHOLMOD (supernodal, through Eigen's wrapper) is available when
-/// the core was built with SuiteSparse; the benchmark compares the two.
+/// interactive update cheap). Eigen's SimplicialLDLT is always available as a plain reference;
+/// CHOLMOD (supernodal, through Eigen's wrapper) when the core was built with SuiteSparse; the
+/// benchmark compares them. Each backend implements SolverBackend (SolverBackend.h) in a file
+/// of its own.
 class SparseSPDSolver
 {
 public:
@@ -20,7 +24,7 @@ public:
   {
     Builtin,
     Cholmod,
-    SimplicialLDLT = Builtin ///< former name of the built-in backend
+    SimplicialLDLT ///< Eigen's SimplicialLDLT, a plain reference (formerly an alias of Builtin)
   };
 
   /// backend: defaults to default_backend().
@@ -31,6 +35,10 @@ public:
 
   /// True if this build has the backend.
   static bool available(Backend backend);
+  /// The backends this build has, Builtin first.
+  static std::vector<Backend> available_backends();
+  /// The backend's enumerator name ("Builtin", "Cholmod", "SimplicialLDLT").
+  static const char* backend_name(Backend backend);
 
   /// Process-wide backend of default-constructed solvers (both of MaterialDeformer's
   /// systems); lets the benchmark compare backends without changing any other interface.
@@ -59,10 +67,11 @@ public:
   int analysisCount() const { return this->Analyses; }
   int numericFactorizationCount() const { return this->NumericFactorizations; }
 
-  /// In place: B (n by 3, row-major) <- A^-1 B, the three columns in one pass.
+  /// In place: B (n by 3, row-major) <- A^-1 B, the three columns in one pass (the built-in
+  /// backend). B is left unchanged if there is no factorization.
   void solve3(Eigen::Ref<Points> B) const;
 
-  /// In place: B (n by k) <- A^-1 B, any number of columns.
+  /// In place: B (n by k) <- A^-1 B, any number of columns; unchanged without a factorization.
   void solve(Eigen::MatrixXd& B) const;
 
   Eigen::Index size() const { return this->Size; }

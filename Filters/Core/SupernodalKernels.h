@@ -17,7 +17,7 @@ namespace mdcore
 {
 namespace kernels
 {
-/// The factor layout the solve walks (see SupernodalFactor in SparseSPDSolver.cxx).
+/// The factor layout the solve walks (see SupernodalFactor in SolverBackendBuiltin.cxx).
 struct FactorView
 {
   int numSupernodes;
