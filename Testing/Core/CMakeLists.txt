@@ -20,11 +20,28 @@ target_include_directories(CoreTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Fuz
 target_compile_definitions(CoreTests PRIVATE
   "MDFUZZ_CORPUS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/../Fuzz/corpus\"")
 target_link_libraries(CoreTests PRIVATE MaterialDeformCore GTest::gtest GTest::gtest_main)
+# NO_PRETTY_VALUES: the solver tests' names end in the backend's name, not in a printed
+# parameter; a GTEST_SKIP shows as skipped in ctest.
 if (MATERIALDEFORM_SANITIZE STREQUAL "OFF")
-  gtest_discover_tests(CoreTests TEST_PREFIX "Core.")
+  gtest_discover_tests(CoreTests TEST_PREFIX "Core." NO_PRETTY_VALUES
+    PROPERTIES SKIP_REGULAR_EXPRESSION "  SKIPPED ]")
 else ()
-  gtest_discover_tests(CoreTests TEST_PREFIX "Core."
-    PROPERTIES ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  gtest_discover_tests(CoreTests TEST_PREFIX "Core." NO_PRETTY_VALUES
+    PROPERTIES SKIP_REGULAR_EXPRESSION "  SKIPPED ]" ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif ()
+
+# Solver tests with their own main(): a test skipped for lack of AVX2 + FMA exits with 77, which
+# ctest shows as skipped. Not under valgrind: the nested-dissection case factors 150k unknowns.
+add_executable(SolverTests
+  TestNestedDissection.cxx
+  TestSolverKernels.cxx
+  TestSolverMain.cxx)
+target_link_libraries(SolverTests PRIVATE MaterialDeformCore GTest::gtest)
+if (MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+  gtest_discover_tests(SolverTests TEST_PREFIX "Core." PROPERTIES SKIP_RETURN_CODE 77)
+else ()
+  gtest_discover_tests(SolverTests TEST_PREFIX "Core."
+    PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif ()
 
 # The whole CoreTests under valgrind memcheck (not in sanitized builds: ASan and valgrind do not

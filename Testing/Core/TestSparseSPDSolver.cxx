@@ -1,4 +1,6 @@
-// SparseSPDSolver: the fused 3-column back-substitution against Eigen's SimplicialLDLT.
+// SparseSPDSolver, every test on every backend of the build (the test names end in the
+// backend's name): the solves against Eigen's SimplicialLDLT, the reuse of an analysis,
+// singular and indefinite matrices.
 #include "TestHelpers.h"
 
 #include <Eigen/SparseCholesky>
@@ -63,114 +65,7 @@ Eigen::VectorXd some_dirichlet(std::mt19937& rng, int n, int count)
   }
   return d;
 }
-} // namespace
 
-TEST(SparseSPDSolver, Solve3MatchesSimplicialLDLT)
-{
-  std::mt19937 rng(31);
-  for (int n : { 1, 2, 7, 60, 500 })
-  {
-    SCOPED_TRACE(n);
-    const SparseMatrix A = laplacian(rng, n, 2 * n, some_dirichlet(rng, n, 1 + n / 20));
-    SparseSPDSolver solver;
-    ASSERT_TRUE(solver.factorize(A)) << solver.error();
-    EXPECT_EQ(solver.size(), n);
-    EXPECT_TRUE(solver.error().empty());
-    const Points B = Points::Random(n, 3);
-    Points X = B;
-    solver.solve3(X);
-    Eigen::SimplicialLDLT<SparseMatrix> reference(A);
-    ASSERT_EQ(reference.info(), Eigen::Success);
-    const Eigen::MatrixX3d expect = reference.solve(Eigen::MatrixX3d(B));
-    EXPECT_LT((Eigen::MatrixX3d(X) - expect).norm() / expect.norm(), 1e-10);
-    // And it actually solves the system.
-    EXPECT_LT((A * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-10);
-  }
-}
-
-TEST(SparseSPDSolver, SolveAnyColumnCount)
-{
-  std::mt19937 rng(32);
-  const int n = 120;
-  const SparseMatrix A = laplacian(rng, n, 200, some_dirichlet(rng, n, 4));
-  SparseSPDSolver solver;
-  ASSERT_TRUE(solver.factorize(A)) << solver.error();
-  Eigen::SimplicialLDLT<SparseMatrix> reference(A);
-  for (int k : { 1, 2, 3, 4, 5, 7 })
-  {
-    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, k);
-    Eigen::MatrixXd X = B;
-    solver.solve(X);
-    const Eigen::MatrixXd expect = reference.solve(B);
-    EXPECT_LT((X - expect).norm() / expect.norm(), 1e-10) << k << " columns";
-  }
-}
-
-TEST(SparseSPDSolver, ReadsTheLowerTriangle)
-{
-  std::mt19937 rngFull(33), rngLower(33);
-  const int n = 80;
-  const Eigen::VectorXd d = some_dirichlet(rngFull, n, 3);
-  some_dirichlet(rngLower, n, 3);
-  const SparseMatrix full = laplacian(rngFull, n, 100, d);
-  const SparseMatrix lower = laplacian(rngLower, n, 100, d, true);
-  ASSERT_EQ(Eigen::MatrixXd(full).triangularView<Eigen::Lower>().toDenseMatrix(), Eigen::MatrixXd(lower));
-  SparseSPDSolver a, b;
-  ASSERT_TRUE(a.factorize(full));
-  ASSERT_TRUE(b.factorize(lower));
-  const Points B = Points::Random(n, 3);
-  Points Xa = B, Xb = B;
-  a.solve3(Xa);
-  b.solve3(Xb);
-  EXPECT_LT((Xa - Xb).norm() / Xa.norm(), 1e-13);
-}
-
-namespace
-{
-void expect_pure_laplacians_rejected(std::mt19937& rng, std::initializer_list<int> sizes)
-{
-  for (int n : sizes)
-  {
-    for (int trial = 0; trial < 3; ++trial)
-    {
-      const SparseMatrix A = laplacian(rng, n, 3 * n, Eigen::VectorXd::Zero(n));
-      SparseSPDSolver solver;
-      EXPECT_FALSE(solver.factorize(A)) << "pure Laplacian, n = " << n << ", trial " << trial;
-      EXPECT_FALSE(solver.error().empty());
-    }
-  }
-}
-} // namespace
-
-TEST(SparseSPDSolver, SingularLaplacianIsRejected)
-{
-  std::mt19937 rng(34);
-  expect_pure_laplacians_rejected(rng, { 2, 10, 50, 200 });
-}
-
-// The pivot test (min pivot > 1e-14 max pivot) is a backstop, not the singularity check: the
-// round-off left in the last pivot of a singular Laplacian grows with n (measured min/max pivot
-// ratios of 1e-14 to 5e-14 at n = 2000 and 3e-13 at n = 4000), and no threshold separates those
-// from the legitimately small pivots of a large, stiffness-contrasted mesh. So the callers never
-// hand the solver a singular matrix: blend_weights and MaterialDeformer::prepare find the
-// components without an anchor / pinned point on the graph first (TestBlendWeights,
-// UnanchoredComponentOfAnySize). Up to n = 200 the backstop holds, as tested above.
-
-TEST(SparseSPDSolver, IndefiniteMatrixIsRejected)
-{
-  std::mt19937 rng(35);
-  const int n = 40;
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-  d[3] = -50.0; // 1^T A 1 = sum(d) = -49 < 0: indefinite
-  d[7] = 1.0;
-  const SparseMatrix A = laplacian(rng, n, 60, d);
-  SparseSPDSolver solver;
-  EXPECT_FALSE(solver.factorize(A));
-  EXPECT_FALSE(solver.error().empty());
-}
-
-namespace
-{
 // 5-point Laplacian of an nx by ny grid with random positive edge weights plus a Dirichlet row
 // at node 0 (positive definite); lower triangle and full.
 SparseMatrix grid_laplacian(std::mt19937& rng, int nx, int ny)
@@ -217,76 +112,209 @@ SparseMatrix rescaled(std::mt19937& rng, const SparseMatrix& A)
   return d.asDiagonal() * A * d.asDiagonal();
 }
 
-std::vector<SparseSPDSolver::Backend> backends()
+/// A test on one backend: GetParam().
+class SolverTest : public testing::TestWithParam<SparseSPDSolver::Backend>
 {
-  std::vector<SparseSPDSolver::Backend> all{ SparseSPDSolver::Backend::Builtin };
-  if (SparseSPDSolver::available(SparseSPDSolver::Backend::Cholmod))
-  {
-    all.push_back(SparseSPDSolver::Backend::Cholmod);
-  }
-  return all;
+};
+
+std::string backend_test_name(const testing::TestParamInfo<SparseSPDSolver::Backend>& info)
+{
+  return SparseSPDSolver::backend_name(info.param);
 }
 } // namespace
 
-// Several matrices of one pattern (the anisotropic blend weights' three Laplacians): one
-// symbolic analysis, one numeric factorization each, the same solutions as factoring from
-// scratch. Sizes on both sides of the nested-dissection threshold (20000).
-TEST(SparseSPDSolver, NumericRefactorizationReusesTheAnalysis)
+INSTANTIATE_TEST_SUITE_P(SparseSPDSolver,
+  SolverTest,
+  testing::ValuesIn(SparseSPDSolver::available_backends()),
+  backend_test_name);
+
+TEST(SparseSPDSolver, Backends)
 {
-  std::mt19937 rng(37);
-  for (const auto backend : backends())
+  const std::vector<SparseSPDSolver::Backend> all = SparseSPDSolver::available_backends();
+  ASSERT_GE(all.size(), 2u);
+  EXPECT_EQ(all[0], SparseSPDSolver::Backend::Builtin);
+  EXPECT_EQ(SparseSPDSolver::default_backend(), SparseSPDSolver::Backend::Builtin);
+  EXPECT_TRUE(SparseSPDSolver::available(SparseSPDSolver::Backend::SimplicialLDLT));
+  std::set<std::string> names;
+  for (const auto backend :
+    { SparseSPDSolver::Backend::Builtin, SparseSPDSolver::Backend::Cholmod, SparseSPDSolver::Backend::SimplicialLDLT })
   {
-    for (const auto& [nx, ny] : { std::pair<int, int>{ 9, 7 }, { 40, 30 }, { 150, 150 } })
+    names.insert(SparseSPDSolver::backend_name(backend));
+    const bool listed = std::find(all.begin(), all.end(), backend) != all.end();
+    EXPECT_EQ(SparseSPDSolver::available(backend), listed);
+    SparseSPDSolver solver(backend);
+    EXPECT_EQ(solver.backend(), backend);
+    if (!listed)
     {
-      SCOPED_TRACE(testing::Message() << "backend " << static_cast<int>(backend) << ", grid " << nx << "x" << ny);
-      const SparseMatrix A = grid_laplacian(rng, nx, ny);
-      SparseSPDSolver shared(backend);
-      ASSERT_TRUE(shared.analyzePattern(A)) << shared.error();
-      for (int field = 0; field < 3; ++field)
-      {
-        const SparseMatrix Af = field == 0 ? A : rescaled(rng, A);
-        ASSERT_TRUE(shared.factorizeNumeric(Af)) << shared.error();
-        SparseSPDSolver fresh(backend);
-        ASSERT_TRUE(fresh.factorize(Af)) << fresh.error();
-        const Points B = Points::Random(Af.rows(), 3);
-        Points X = B, Y = B;
-        shared.solve3(X);
-        fresh.solve3(Y);
-        EXPECT_EQ(shared.size(), Af.rows());
-        EXPECT_LT((X - Y).norm() / Y.norm(), 1e-12);
-        EXPECT_LT((Af * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-9);
-      }
-      EXPECT_EQ(shared.analysisCount(), 1);
-      EXPECT_EQ(shared.numericFactorizationCount(), 3);
+      // A backend this build lacks: says so, and cannot become the default.
+      EXPECT_FALSE(SparseSPDSolver::set_default_backend(backend));
+      EXPECT_FALSE(solver.factorize(SparseMatrix(Eigen::MatrixXd::Identity(3, 3).sparseView())));
+      EXPECT_NE(solver.error().find("this build has no"), std::string::npos) << solver.error();
+    }
+  }
+  EXPECT_EQ(names.size(), 3u);
+}
+
+TEST_P(SolverTest, Solve3MatchesSimplicialLDLT)
+{
+  std::mt19937 rng(31);
+  for (int n : { 1, 2, 7, 60, 500 })
+  {
+    SCOPED_TRACE(n);
+    const SparseMatrix A = laplacian(rng, n, 2 * n, some_dirichlet(rng, n, 1 + n / 20));
+    SparseSPDSolver solver(GetParam());
+    ASSERT_TRUE(solver.factorize(A)) << solver.error();
+    EXPECT_EQ(solver.size(), n);
+    EXPECT_TRUE(solver.error().empty());
+    const Points B = Points::Random(n, 3);
+    Points X = B;
+    solver.solve3(X);
+    Eigen::SimplicialLDLT<SparseMatrix> reference(A);
+    ASSERT_EQ(reference.info(), Eigen::Success);
+    const Eigen::MatrixX3d expect = reference.solve(Eigen::MatrixX3d(B));
+    EXPECT_LT((Eigen::MatrixX3d(X) - expect).norm() / expect.norm(), 1e-10);
+    // And it actually solves the system.
+    EXPECT_LT((A * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-10);
+  }
+}
+
+TEST_P(SolverTest, SolveAnyColumnCount)
+{
+  std::mt19937 rng(32);
+  const int n = 120;
+  const SparseMatrix A = laplacian(rng, n, 200, some_dirichlet(rng, n, 4));
+  SparseSPDSolver solver(GetParam());
+  ASSERT_TRUE(solver.factorize(A)) << solver.error();
+  Eigen::SimplicialLDLT<SparseMatrix> reference(A);
+  for (int k : { 1, 2, 3, 4, 5, 7 })
+  {
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, k);
+    Eigen::MatrixXd X = B;
+    solver.solve(X);
+    const Eigen::MatrixXd expect = reference.solve(B);
+    EXPECT_LT((X - expect).norm() / expect.norm(), 1e-10) << k << " columns";
+  }
+}
+
+TEST_P(SolverTest, ReadsTheLowerTriangle)
+{
+  std::mt19937 rngFull(33), rngLower(33);
+  const int n = 80;
+  const Eigen::VectorXd d = some_dirichlet(rngFull, n, 3);
+  some_dirichlet(rngLower, n, 3);
+  const SparseMatrix full = laplacian(rngFull, n, 100, d);
+  const SparseMatrix lower = laplacian(rngLower, n, 100, d, true);
+  ASSERT_EQ(Eigen::MatrixXd(full).triangularView<Eigen::Lower>().toDenseMatrix(), Eigen::MatrixXd(lower));
+  SparseSPDSolver a(GetParam()), b(GetParam());
+  ASSERT_TRUE(a.factorize(full));
+  ASSERT_TRUE(b.factorize(lower));
+  const Points B = Points::Random(n, 3);
+  Points Xa = B, Xb = B;
+  a.solve3(Xa);
+  b.solve3(Xb);
+  EXPECT_LT((Xa - Xb).norm() / Xa.norm(), 1e-13);
+}
+
+TEST_P(SolverTest, SingularLaplacianIsRejected)
+{
+  if (GetParam() == SparseSPDSolver::Backend::Cholmod)
+  {
+    GTEST_SKIP() << "CHOLMOD has no pivot backstop (see below): it factors these singular matrices";
+  }
+  std::mt19937 rng(34);
+  for (int n : { 2, 10, 50, 200 })
+  {
+    for (int trial = 0; trial < 3; ++trial)
+    {
+      const SparseMatrix A = laplacian(rng, n, 3 * n, Eigen::VectorXd::Zero(n));
+      SparseSPDSolver solver(GetParam());
+      EXPECT_FALSE(solver.factorize(A)) << "pure Laplacian, n = " << n << ", trial " << trial;
+      EXPECT_FALSE(solver.error().empty());
     }
   }
 }
 
-TEST(SparseSPDSolver, NumericRefactorizationChecksThePattern)
+// The pivot test (min pivot > 1e-14 max pivot) is a backstop, not the singularity check: the
+// round-off left in the last pivot of a singular Laplacian grows with n (measured min/max pivot
+// ratios of 1e-14 to 5e-14 at n = 2000 and 3e-13 at n = 4000), and no threshold separates those
+// from the legitimately small pivots of a large, stiffness-contrasted mesh. So the callers never
+// hand the solver a singular matrix: blend_weights and MaterialDeformer::prepare find the
+// components without an anchor / pinned point on the graph first (TestBlendWeights,
+// UnanchoredComponentOfAnySize). Up to n = 200 the backstop holds, as tested above, in the
+// backends that see their pivots (built-in, SimplicialLDLT); CHOLMOD, kept for comparison, has
+// none.
+
+TEST_P(SolverTest, IndefiniteMatrixIsRejected)
+{
+  std::mt19937 rng(35);
+  const int n = 40;
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+  d[3] = -50.0; // 1^T A 1 = sum(d) = -49 < 0: indefinite
+  d[7] = 1.0;
+  const SparseMatrix A = laplacian(rng, n, 60, d);
+  SparseSPDSolver solver(GetParam());
+  EXPECT_FALSE(solver.factorize(A));
+  EXPECT_FALSE(solver.error().empty());
+}
+
+// Several matrices of one pattern (the anisotropic blend weights' three Laplacians): one
+// symbolic analysis, one numeric factorization each, the same solutions as factoring from
+// scratch. Sizes on both sides of the nested-dissection threshold (20000).
+TEST_P(SolverTest, NumericRefactorizationReusesTheAnalysis)
+{
+  std::mt19937 rng(37);
+  const auto backend = GetParam();
+  for (const auto& [nx, ny] : { std::pair<int, int>{ 9, 7 }, { 40, 30 }, { 150, 150 } })
+  {
+    SCOPED_TRACE(testing::Message() << "grid " << nx << "x" << ny);
+    const SparseMatrix A = grid_laplacian(rng, nx, ny);
+    SparseSPDSolver shared(backend);
+    ASSERT_TRUE(shared.analyzePattern(A)) << shared.error();
+    for (int field = 0; field < 3; ++field)
+    {
+      const SparseMatrix Af = field == 0 ? A : rescaled(rng, A);
+      ASSERT_TRUE(shared.factorizeNumeric(Af)) << shared.error();
+      SparseSPDSolver fresh(backend);
+      ASSERT_TRUE(fresh.factorize(Af)) << fresh.error();
+      const Points B = Points::Random(Af.rows(), 3);
+      Points X = B, Y = B;
+      shared.solve3(X);
+      fresh.solve3(Y);
+      EXPECT_EQ(shared.size(), Af.rows());
+      EXPECT_LT((X - Y).norm() / Y.norm(), 1e-12);
+      EXPECT_LT((Af * Eigen::MatrixX3d(X) - Eigen::MatrixX3d(B)).norm() / B.norm(), 1e-9);
+    }
+    EXPECT_EQ(shared.analysisCount(), 1);
+    EXPECT_EQ(shared.numericFactorizationCount(), 3);
+  }
+}
+
+TEST_P(SolverTest, NumericRefactorizationChecksThePattern)
 {
   std::mt19937 rng(38);
-  for (const auto backend : backends())
-  {
-    SparseSPDSolver solver(backend);
-    const SparseMatrix A = grid_laplacian(rng, 6, 5);
-    EXPECT_FALSE(solver.factorizeNumeric(A));
-    EXPECT_NE(solver.error().find("no symbolic analysis"), std::string::npos) << solver.error();
-    ASSERT_TRUE(solver.analyzePattern(A));
-    // One more off-diagonal pair (2, 17): another pattern.
-    SparseMatrix B = A;
-    B.coeffRef(17, 2) = -0.5;
-    B.coeffRef(2, 17) = -0.5;
-    B.coeffRef(2, 2) += 0.5;
-    B.coeffRef(17, 17) += 0.5;
-    EXPECT_FALSE(solver.factorizeNumeric(B));
-    EXPECT_NE(solver.error().find("does not have the analyzed sparsity pattern"), std::string::npos) << solver.error();
-    EXPECT_FALSE(solver.factorizeNumeric(grid_laplacian(rng, 5, 6).topLeftCorner(29, 29)));
-    // Not positive definite, right pattern: rejected, and the analysis is still usable.
-    SparseMatrix C = A;
-    C.coeffRef(0, 0) = -100.0;
-    EXPECT_FALSE(solver.factorizeNumeric(C));
-    EXPECT_TRUE(solver.factorizeNumeric(A)) << solver.error();
-    EXPECT_EQ(solver.analysisCount(), 1);
-    EXPECT_EQ(solver.numericFactorizationCount(), 1);
-  }
+  SparseSPDSolver solver(GetParam());
+  const SparseMatrix A = grid_laplacian(rng, 6, 5);
+  EXPECT_FALSE(solver.factorizeNumeric(A));
+  EXPECT_NE(solver.error().find("no symbolic analysis"), std::string::npos) << solver.error();
+  ASSERT_TRUE(solver.analyzePattern(A));
+  // One more off-diagonal pair (2, 17): another pattern.
+  SparseMatrix B = A;
+  B.coeffRef(17, 2) = -0.5;
+  B.coeffRef(2, 17) = -0.5;
+  B.coeffRef(2, 2) += 0.5;
+  B.coeffRef(17, 17) += 0.5;
+  EXPECT_FALSE(solver.factorizeNumeric(B));
+  EXPECT_NE(solver.error().find("does not have the analyzed sparsity pattern"), std::string::npos) << solver.error();
+  EXPECT_FALSE(solver.factorizeNumeric(grid_laplacian(rng, 5, 6).topLeftCorner(29, 29)));
+  // Not positive definite, right pattern: rejected, and the analysis is still usable.
+  SparseMatrix C = A;
+  C.coeffRef(0, 0) = -100.0;
+  EXPECT_FALSE(solver.factorizeNumeric(C));
+  // No factorization: the solves change nothing.
+  Points X = Points::Ones(A.rows(), 3);
+  solver.solve3(X);
+  EXPECT_EQ(X, Points::Ones(A.rows(), 3));
+  EXPECT_TRUE(solver.factorizeNumeric(A)) << solver.error();
+  EXPECT_EQ(solver.analysisCount(), 1);
+  EXPECT_EQ(solver.numericFactorizationCount(), 1);
 }
