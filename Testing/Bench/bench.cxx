@@ -313,7 +313,7 @@ int run_identical_case(const std::string& spec, const std::string& method)
     mdcore::group_identical_points(xyz, n, groupOfPoint, firstPoint);
     groups = static_cast<long long>(firstPoint.size());
   }
-  std::cout << "ms=" << ms_since(t) << " points=" << n << " groups=" << groups << "\n";
+  std::cout << "ms=" << ms_since(t) << "\npoints=" << n << "\ngroups=" << groups << "\n"; // one key per line
   return 0;
 }
 
@@ -1086,7 +1086,8 @@ int main(int argc, char** argv)
     }
     const Row v = run_child(argv[0], c.soupSpec, "identical-vtk", 1);
     const Row h = run_child(argv[0], c.soupSpec, "identical-hashed", 1);
-    const bool same = !v.kv.count("error") && !h.kv.count("error") && v.get("groups") == h.get("groups");
+    const bool same =
+      !v.kv.count("error") && !h.kv.count("error") && v.kv.count("groups") && v.get("groups") == h.get("groups");
     failures += same ? 0 : 1;
     char line[512];
     std::snprintf(line,
