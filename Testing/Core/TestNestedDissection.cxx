@@ -84,7 +84,7 @@ ordering::Graph components(std::mt19937& rng)
     {
       if (k == 0 || k == 1)
       {
-        add(first + i - 1, first + i); // path (cycle below)
+        add(first + i - 1, first + i); // a path (closed into a cycle below)
       }
       else if (k == 2)
       {
@@ -92,11 +92,11 @@ ordering::Graph components(std::mt19937& rng)
       }
       else if (k == 3 && i >= 6)
       {
-        add(first + i - 6, first + i); // 6-wide grid, with the next edge
+        add(first + i - 6, first + i); // a grid 6 wide: the edge to the row above
       }
       if (k == 3 && i % 6 != 0)
       {
-        add(first + i - 1, first + i);
+        add(first + i - 1, first + i); // and the one along the row
       }
     }
     if (k == 1 && m > 2)
