@@ -2,7 +2,7 @@
 #include "Messages.h"
 #include "ProblemValidation.h"
 
-#include "SupernodalKernels.h"
+#include "RhsKernels.h"
 
 #include <Eigen/Dense>
 
@@ -274,7 +274,7 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   // (whose trigonometry and arithmetic vectorize) adds them to the right-hand side.
   constexpr int Chunk = kernels::FaceChunk;
   alignas(32) double rx[Chunk], ry[Chunk], rz[Chunk], logScale[Chunk];
-  const kernels::Table& K = kernels::kernels();
+  const kernels::RhsTable& K = kernels::rhs_kernels();
   const int numEnergy = static_cast<int>(this->EnergyFace.size());
   for (int e0 = 0; e0 < numEnergy; e0 += Chunk)
   {

@@ -9,7 +9,6 @@
 #pragma once
 
 #include "KernelDispatch.h"
-#include "RhsKernels.h"
 
 #include <cstddef>
 
@@ -58,12 +57,5 @@ namespace avx2
 extern const FactorTable factor_table;
 }
 
-// Transitional: MaterialDeformer.cxx still reaches the right-hand-side kernels (RhsKernels.h)
-// through this header under their former names. Delete once it calls rhs_kernels().
-using Table = RhsTable;
-inline const Table& kernels()
-{
-  return rhs_kernels();
-}
 } // namespace kernels
 } // namespace mdcore
