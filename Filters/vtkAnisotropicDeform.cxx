@@ -110,8 +110,9 @@ bool vtkAnisotropicDeform::ComputeAxes(const mdcore::DeformProblem& problem, dou
     const double error = (frame * frame.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (!frame.allFinite() || !(error <= 1e-6))
     {
-      vtkErrorMacro("AxesFrame is not orthonormal (max |F F^T - I| = "
-                    << error << "): give three orthogonal unit axes, row after row.");
+      vtkErrorMacro(<< mdcore::cat("AxesFrame is not orthonormal (max |F F^T - I| = ",
+                      error,
+                      "): give three orthogonal unit axes, row after row."));
       return false;
     }
   }

@@ -281,8 +281,13 @@ vtkTypeBool vtkLearnStiffness::ProcessRequest(vtkInformation* request,
   if (this->InSequence && this->PassRequested && request->Has(SDDP::REQUEST_UPDATE_TIME()))
   {
     const int steps = vtkMaterialDeformDetail::NumberOfTimeSteps(inputVector[1]);
-    vtkErrorMacro("Pose at time " << this->RequestedTime << " (step " << this->CurrentTimeIndex + 1 << " of " << steps
-                                  << ") failed to load (its source reported an error): no output.");
+    vtkErrorMacro(<< mdcore::cat("Pose at time ",
+                    this->RequestedTime,
+                    " (step ",
+                    this->CurrentTimeIndex + 1,
+                    " of ",
+                    steps,
+                    ") failed to load (its source reported an error): no output."));
     this->InSequence = false;
     this->PassRequested = false;
     this->CurrentTimeIndex = 0;
@@ -530,9 +535,11 @@ bool vtkLearnStiffness::WeldReference(Pass& pass)
   }
   if (T.numCollapsed > 0)
   {
-    vtkWarningMacro(<< T.numCollapsed << " triangles of the reference have two corners merged by MergePoints (the "
-                    << "first is cell " << T.firstCollapsedCell
-                    << "): they are left out of the learning and get stiffness 1.");
+    vtkWarningMacro(<< mdcore::cat(T.numCollapsed,
+                      " triangles of the reference have two corners merged by MergePoints (the ",
+                      "first is cell ",
+                      T.firstCollapsedCell,
+                      "): they are left out of the learning and get stiffness 1."));
   }
   if (T.weld.identity)
   {

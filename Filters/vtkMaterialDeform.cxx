@@ -87,7 +87,7 @@ void vtkMaterialDeform::SetAnchorRotation(int anchor, double x, double y, double
 {
   if (anchor < 0)
   {
-    vtkErrorMacro("SetAnchorRotation: negative anchor index " << anchor);
+    vtkErrorMacro(<< mdcore::cat("SetAnchorRotation: negative anchor index ", anchor));
     return;
   }
   if (static_cast<size_t>(anchor) * 4 >= this->Rotations.size())
@@ -115,7 +115,7 @@ void vtkMaterialDeform::SetAnchorScale(int anchor, double scale)
 {
   if (anchor < 0)
   {
-    vtkErrorMacro("SetAnchorScale: negative anchor index " << anchor);
+    vtkErrorMacro(<< mdcore::cat("SetAnchorScale: negative anchor index ", anchor));
     return;
   }
   if (static_cast<size_t>(anchor) >= this->Scales.size())
@@ -139,7 +139,7 @@ void vtkMaterialDeform::SetAnchorTranslation(int anchor, double x, double y, dou
 {
   if (anchor < 0)
   {
-    vtkErrorMacro("SetAnchorTranslation: negative anchor index " << anchor);
+    vtkErrorMacro(<< mdcore::cat("SetAnchorTranslation: negative anchor index ", anchor));
     return;
   }
   if (static_cast<size_t>(anchor) * 3 >= this->Translations.size())
@@ -314,8 +314,11 @@ bool vtkMaterialDeform::TriangulateInput(vtkPolyData* input)
   const vtkIdType numCells = input->GetNumberOfCells();
   if (input->GetNumberOfPoints() == 0 || numCells == 0)
   {
-    vtkErrorMacro("The input mesh is empty (" << input->GetNumberOfPoints() << " points, " << numCells
-                                              << " cells): MaterialDeform needs triangles.");
+    vtkErrorMacro(<< mdcore::cat("The input mesh is empty (",
+                    input->GetNumberOfPoints(),
+                    " points, ",
+                    numCells,
+                    " cells): MaterialDeform needs triangles."));
     return false;
   }
   I.tris = Triangulate(input);
@@ -327,22 +330,29 @@ bool vtkMaterialDeform::TriangulateInput(vtkPolyData* input)
   {
     if (T.numCollapsed > 0)
     {
-      vtkErrorMacro("Every triangle of the input has two corners within MergeTolerance of each other ("
-                    << T.numCollapsed
-                    << " triangles): nothing to deform; lower MergeTolerance or turn MergePoints off.");
+      vtkErrorMacro(<< mdcore::cat("Every triangle of the input has two corners within MergeTolerance of each other (",
+                      T.numCollapsed,
+                      " triangles): nothing to deform; lower MergeTolerance or turn MergePoints off."));
       return false;
     }
-    vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
-                                                                     << input->GetNumberOfLines()
-                                                                     << " lines): nothing to deform.");
+    vtkErrorMacro(<< mdcore::cat("The input has no triangles, polygons or strips (",
+                    input->GetNumberOfVerts(),
+                    " vertices, ",
+                    input->GetNumberOfLines(),
+                    " lines): nothing to deform."));
     return false;
   }
   Eigen::Index f = 0;
   int c = 0;
   if (FindPointBeyond(T.faces, input->GetNumberOfPoints(), f, c))
   {
-    vtkErrorMacro("Cell " << T.cellOfTriangle[f] << " uses point " << T.faces(f, c) << " beyond the "
-                          << input->GetNumberOfPoints() << " points.");
+    vtkErrorMacro(<< mdcore::cat("Cell ",
+                    T.cellOfTriangle[f],
+                    " uses point ",
+                    T.faces(f, c),
+                    " beyond the ",
+                    input->GetNumberOfPoints(),
+                    " points."));
     return false;
   }
   if (T.numTriangulated > 0)
@@ -449,19 +459,22 @@ bool vtkMaterialDeform::AnchorsFromSelection(vtkPolyData* input,
     vtkSelectionNode* selNode = selection->GetNode(node);
     if (!SelectedTriangles(input, selNode, T, selected, error))
     {
-      vtkErrorMacro("Selection node " << node << ": " << error);
+      vtkErrorMacro(<< mdcore::cat("Selection node ", node, ": ", error));
       return false;
     }
     const std::string beyond = IdsBeyondInput(input, selNode);
     if (std::find(selected.begin(), selected.end(), 1) == selected.end())
     {
-      vtkErrorMacro("Selection node " << node << " (of " << selection->GetNumberOfNodes()
-                                      << ") selects no triangles of the input, so it gives no anchor"
-                                      << (beyond.empty() ? "" : " (" + beyond + ")")
-                                      << (selNode->GetFieldType() == vtkSelectionNode::POINT
-                                             ? " (a point selection selects the faces whose three points are all "
-                                               "selected)."
-                                             : "."));
+      vtkErrorMacro(<< mdcore::cat("Selection node ",
+                      node,
+                      " (of ",
+                      selection->GetNumberOfNodes(),
+                      ") selects no triangles of the input, so it gives no anchor",
+                      (beyond.empty() ? "" : " (" + beyond + ")"),
+                      (selNode->GetFieldType() == vtkSelectionNode::POINT
+                          ? " (a point selection selects the faces whose three points are all "
+                            "selected)."
+                          : ".")));
       return false;
     }
     if (!beyond.empty())
@@ -507,23 +520,31 @@ bool vtkMaterialDeform::AnchorsFromArray(vtkPolyData* input, mdcore::DeformProbl
   vtkDataArray* ids = this->AnchorIdArray ? input->GetCellData()->GetArray(this->AnchorIdArray) : nullptr;
   if (!ids && this->AnchorIdArray && input->GetCellData()->GetAbstractArray(this->AnchorIdArray))
   {
-    vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' is not numeric ("
-                                      << input->GetCellData()->GetAbstractArray(this->AnchorIdArray)->GetClassName()
-                                      << "): it must be an integer cell array with 1 component.");
+    vtkErrorMacro(<< mdcore::cat("Anchor id array '",
+                    this->AnchorIdArray,
+                    "' is not numeric (",
+                    input->GetCellData()->GetAbstractArray(this->AnchorIdArray)->GetClassName(),
+                    "): it must be an integer cell array with 1 component."));
     return false;
   }
   if (!ids)
   {
-    vtkErrorMacro("No anchors: connect a selection of anchor cells to the Selection input, or give an integer "
-                  "cell array named by AnchorIdArray (currently '"
-                  << (this->AnchorIdArray ? this->AnchorIdArray : "") << "', not in the input's cell data).");
+    vtkErrorMacro(<< mdcore::cat(
+                    "No anchors: connect a selection of anchor cells to the Selection input, or give an integer "
+                    "cell array named by AnchorIdArray (currently '",
+                    (this->AnchorIdArray ? this->AnchorIdArray : ""),
+                    "', not in the input's cell data)."));
     return false;
   }
   if (!IsIntegerType(ids->GetDataType()) || ids->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro(
-      "Anchor id array '" << this->AnchorIdArray << "' must be an integer cell array with 1 component (it is "
-                          << ids->GetDataTypeAsString() << " with " << ids->GetNumberOfComponents() << " components).");
+    vtkErrorMacro(<< mdcore::cat("Anchor id array '",
+                    this->AnchorIdArray,
+                    "' must be an integer cell array with 1 component (it is ",
+                    ids->GetDataTypeAsString(),
+                    " with ",
+                    ids->GetNumberOfComponents(),
+                    " components)."));
     return false;
   }
   for (Eigen::Index f = 0; f < problem.anchorOfFace.size(); ++f)
@@ -533,8 +554,13 @@ bool vtkMaterialDeform::AnchorsFromArray(vtkPolyData* input, mdcore::DeformProbl
     {
       if (v > 1e7)
       {
-        vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' gives cell " << T.cellOfTriangle[f]
-                                          << " the anchor id " << v << ": too large.");
+        vtkErrorMacro(<< mdcore::cat("Anchor id array '",
+                        this->AnchorIdArray,
+                        "' gives cell ",
+                        T.cellOfTriangle[f],
+                        " the anchor id ",
+                        v,
+                        ": too large."));
         return false;
       }
       problem.anchorOfFace[f] = static_cast<int>(v);
@@ -543,7 +569,8 @@ bool vtkMaterialDeform::AnchorsFromArray(vtkPolyData* input, mdcore::DeformProbl
   }
   if (problem.numAnchors == 0)
   {
-    vtkErrorMacro("Anchor id array '" << this->AnchorIdArray << "' marks no cell as an anchor (all values < 0).");
+    vtkErrorMacro(<< mdcore::cat(
+                    "Anchor id array '", this->AnchorIdArray, "' marks no cell as an anchor (all values < 0)."));
     return false;
   }
   return true;
@@ -565,7 +592,7 @@ bool vtkMaterialDeform::ReadRegion(vtkPolyData* input, vtkSelection* region, mdc
     std::string error;
     if (!SelectedTriangles(input, region->GetNode(node), T, selected, error))
     {
-      vtkErrorMacro("RegionOfInterest node " << node << ": " << error);
+      vtkErrorMacro(<< mdcore::cat("RegionOfInterest node ", node, ": ", error));
       return false;
     }
     for (Eigen::Index f = 0; f < m; ++f)
@@ -575,9 +602,9 @@ bool vtkMaterialDeform::ReadRegion(vtkPolyData* input, vtkSelection* region, mdc
   }
   if (std::find(problem.region.begin(), problem.region.end(), 1) == problem.region.end())
   {
-    vtkErrorMacro("RegionOfInterest selects no triangles of the input ("
-                  << region->GetNumberOfNodes()
-                  << " nodes): select the cells to deform, or disconnect it to deform the whole mesh.");
+    vtkErrorMacro(<< mdcore::cat("RegionOfInterest selects no triangles of the input (",
+                    region->GetNumberOfNodes(),
+                    " nodes): select the cells to deform, or disconnect it to deform the whole mesh."));
     return false;
   }
   return true;
@@ -613,8 +640,13 @@ bool vtkMaterialDeform::ReadPins(mdcore::DeformProblem& problem)
   problem.pinned.assign(k, 0);
   if (this->DragAnchor >= k || this->DragAnchor < -1)
   {
-    vtkErrorMacro("DragAnchor " << this->DragAnchor << " does not exist (there are " << k << " anchors, 0 to " << k - 1
-                                << "; -1 turns dragging off).");
+    vtkErrorMacro(<< mdcore::cat("DragAnchor ",
+                    this->DragAnchor,
+                    " does not exist (there are ",
+                    k,
+                    " anchors, 0 to ",
+                    k - 1,
+                    "; -1 turns dragging off)."));
     return false;
   }
   if (this->DragAnchor >= 0)
@@ -625,8 +657,8 @@ bool vtkMaterialDeform::ReadPins(mdcore::DeformProblem& problem)
   {
     if (a < 0 || a >= k)
     {
-      vtkErrorMacro(
-        "PinnedAnchors: anchor " << a << " does not exist (there are " << k << " anchors, 0 to " << k - 1 << ").");
+      vtkErrorMacro(<< mdcore::cat(
+                      "PinnedAnchors: anchor ", a, " does not exist (there are ", k, " anchors, 0 to ", k - 1, ")."));
       return false;
     }
     problem.pinned[a] = 1;
@@ -716,7 +748,7 @@ void vtkMaterialDeform::Warn(const std::string& text)
   }
   else if (this->WarningsThisExecution == MaxWarnings)
   {
-    vtkWarningMacro("More warnings in this execution are not shown (at most " << MaxWarnings << " are).");
+    vtkWarningMacro(<< mdcore::cat("More warnings in this execution are not shown (at most ", MaxWarnings, " are)."));
   }
   ++this->WarningsThisExecution;
 }

@@ -190,9 +190,11 @@ int DeformState::Execute(vtkObject* self,
       if (status == 0 && rank != 0)
       {
         vtkErrorWithObjectMacro(self,
-          "MaterialDeform failed on another rank (rank 0, or the rank whose error precedes this one, says why); no "
-          "output on rank "
-            << rank << ".");
+          << mdcore::cat("MaterialDeform failed on another rank (rank 0, or the rank whose error precedes this one, "
+                         "says why); no "
+                         "output on rank ",
+               rank,
+               "."));
       }
       return status == 2 ? 1 : 0;
     }
@@ -214,7 +216,7 @@ int DeformState::Execute(vtkObject* self,
     if (rank != 0)
     {
       vtkErrorWithObjectMacro(
-        self, "The parallel solve failed on rank 0 (see its error); no output on rank " << rank << ".");
+        self, << mdcore::cat("The parallel solve failed on rank 0 (see its error); no output on rank ", rank, "."));
     }
     return 0;
   }

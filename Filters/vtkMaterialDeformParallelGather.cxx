@@ -381,7 +381,8 @@ bool Assemble(vtkObject* self,
     vtkIntArray* s = p ? vtkIntArray::SafeDownCast(p->GetFieldData()->GetArray(StatusName)) : nullptr;
     if (!p)
     {
-      vtkErrorWithObjectMacro(self, "The piece of " << Rank(static_cast<int>(r)) << " did not arrive on rank 0.");
+      vtkErrorWithObjectMacro(
+        self, << mdcore::cat("The piece of ", Rank(static_cast<int>(r)), " did not arrive on rank 0."));
     }
     ok = ok && s && s->GetValue(0) == 1; // else that rank reported its own error
     pieces.emplace_back(p);
@@ -415,7 +416,7 @@ bool Assemble(vtkObject* self,
   }
   else if (!error.empty())
   {
-    vtkErrorWithObjectMacro(self, "Parallel input: " << error);
+    vtkErrorWithObjectMacro(self, << mdcore::cat("Parallel input: ", error));
   }
   return ok;
 }

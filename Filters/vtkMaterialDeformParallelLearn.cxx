@@ -183,7 +183,7 @@ bool GatherPoses(vtkObject* self,
     if (!problem.empty())
     {
       vtkErrorWithObjectMacro(
-        self, "Pose " << index << " (rank " << controller->GetLocalProcessId() << "): " << problem);
+        self, << mdcore::cat("Pose ", index, " (rank ", controller->GetLocalProcessId(), "): ", problem));
     }
     controller->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
     if (!all)
@@ -354,7 +354,7 @@ LearnPass LearnState::Execute(vtkObject* self,
     edges->Initialize();
     if (what)
     {
-      vtkErrorWithObjectMacro(self, << what << " (rank " << rank << "); no output.");
+      vtkErrorWithObjectMacro(self, << mdcore::cat(what, " (rank ", rank, "); no output."));
     }
     return LearnPass{ 0, LearnSequence() };
   };

@@ -89,8 +89,9 @@ bool vtkMaterialDeform::ResolveTransforms(Execution& run)
   }
   if (this->ActiveAnchor >= k)
   {
-    vtkErrorMacro("ActiveAnchor " << this->ActiveAnchor << " does not exist (there are " << k << " anchors, 0 to "
-                                  << k - 1 << ").");
+    vtkErrorMacro(
+      << mdcore::cat(
+           "ActiveAnchor ", this->ActiveAnchor, " does not exist (there are ", k, " anchors, 0 to ", k - 1, ")."));
     return false;
   }
   if (this->ActiveAnchor >= 0)
@@ -101,9 +102,19 @@ bool vtkMaterialDeform::ResolveTransforms(Execution& run)
     if (!(std::isfinite(e[0]) && std::isfinite(e[1]) && std::isfinite(e[2])) ||
         !(sc[0] > 0 && sc[1] > 0 && sc[2] > 0 && std::isfinite(sc[0] * sc[1] * sc[2])))
     {
-      vtkErrorMacro("ActiveAnchorRotation must be finite and ActiveAnchorScale > 0 (rotation "
-                    << e[0] << " " << e[1] << " " << e[2] << ", scale " << sc[0] << " " << sc[1] << " " << sc[2]
-                    << ").");
+      vtkErrorMacro(<< mdcore::cat("ActiveAnchorRotation must be finite and ActiveAnchorScale > 0 (rotation ",
+                      e[0],
+                      " ",
+                      e[1],
+                      " ",
+                      e[2],
+                      ", scale ",
+                      sc[0],
+                      " ",
+                      sc[1],
+                      " ",
+                      sc[2],
+                      ")."));
       return false;
     }
     const mdcore::AxisAngleDegrees R = mdcore::axis_angle_from_euler_zxy_degrees(Eigen::Map<const Eigen::Vector3d>(e));
@@ -130,8 +141,11 @@ bool vtkMaterialDeform::MakeDragOptions(mdcore::DragOptions& o)
   {
     if (!(this->Functional[c] >= 0.0) || !std::isfinite(this->Functional[c]))
     {
-      vtkErrorMacro("Functional: the weight of " << mdcore::drag_term_name(c) << " is " << this->Functional[c]
-                                                 << "; weights must be finite and >= 0.");
+      vtkErrorMacro(<< mdcore::cat("Functional: the weight of ",
+                      mdcore::drag_term_name(c),
+                      " is ",
+                      this->Functional[c],
+                      "; weights must be finite and >= 0."));
       return false;
     }
   }
@@ -173,7 +187,7 @@ bool vtkMaterialDeform::SolveDrag(Execution& run)
   }
   if (!report.ok)
   {
-    vtkErrorMacro(<< "Drag (DragAnchor " << d << "): " << report.error);
+    vtkErrorMacro(<< mdcore::cat("Drag (DragAnchor ", d, "): ", report.error));
     return false;
   }
   run.deformed = std::move(run.drag.positions);
@@ -190,7 +204,7 @@ bool vtkMaterialDeform::SolvePositions(Execution& run)
   const mdcore::Report report = this->Internal->deformer.deform(run.transforms, run.deformed, run.frame);
   if (!report.ok)
   {
-    vtkErrorMacro(<< "AnchorRotations/AnchorScales/AnchorTranslations: " << report.error);
+    vtkErrorMacro(<< mdcore::cat("AnchorRotations/AnchorScales/AnchorTranslations: ", report.error));
     return false;
   }
   return true;
@@ -205,9 +219,9 @@ bool vtkMaterialDeform::CheckPositions(Execution& run)
   {
     if (!run.deformed.row(v).allFinite())
     {
-      vtkErrorMacro("The solve produced a non-finite position at point "
-                    << I.tris.weld.firstPoint[v]
-                    << " (the transforms or coordinates overflow double precision); no output.");
+      vtkErrorMacro(<< mdcore::cat("The solve produced a non-finite position at point ",
+                      I.tris.weld.firstPoint[v],
+                      " (the transforms or coordinates overflow double precision); no output."));
       return false;
     }
   }

@@ -315,9 +315,11 @@ bool vtkPaintStiffness::CheckInput(vtkPolyData* input)
 {
   if (!input || input->GetNumberOfPoints() == 0 || input->GetNumberOfCells() == 0)
   {
-    vtkErrorMacro("The input mesh is empty (" << (input ? input->GetNumberOfPoints() : 0) << " points, "
-                                              << (input ? input->GetNumberOfCells() : 0)
-                                              << " cells): PaintStiffness needs triangles.");
+    vtkErrorMacro(<< mdcore::cat("The input mesh is empty (",
+                    (input ? input->GetNumberOfPoints() : 0),
+                    " points, ",
+                    (input ? input->GetNumberOfCells() : 0),
+                    " cells): PaintStiffness needs triangles."));
     return false;
   }
   const std::string name = this->ArrayName ? this->ArrayName : "";
@@ -329,30 +331,37 @@ bool vtkPaintStiffness::CheckInput(vtkPolyData* input)
   if (this->Association != vtkDataObject::FIELD_ASSOCIATION_CELLS &&
       this->Association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
   {
-    vtkErrorMacro("Association " << this->Association << " of array '" << name
-                                 << "' is unknown: use 0 (point data) or 1 (cell data).");
+    vtkErrorMacro(<< mdcore::cat("Association ",
+                    this->Association,
+                    " of array '",
+                    name,
+                    "' is unknown: use 0 (point data) or 1 (cell data)."));
     return false;
   }
   if (this->Source == CONSTANT && !(std::isfinite(this->Value) && this->Value > 0.0))
   {
     vtkErrorMacro(
-      "Value is " << this->Value << ": the stiffness painted into '" << name << "' must be a finite number > 0.");
+      << mdcore::cat(
+           "Value is ", this->Value, ": the stiffness painted into '", name, "' must be a finite number > 0."));
     return false;
   }
   if (!(std::isfinite(this->DefaultValue) && this->DefaultValue > 0.0))
   {
-    vtkErrorMacro("DefaultValue is " << this->DefaultValue << ": the stiffness of '" << name
-                                     << "' where it did not exist must be a finite number > 0.");
+    vtkErrorMacro(<< mdcore::cat("DefaultValue is ",
+                    this->DefaultValue,
+                    ": the stiffness of '",
+                    name,
+                    "' where it did not exist must be a finite number > 0."));
     return false;
   }
   if (!std::isfinite(this->Falloff))
   {
-    vtkErrorMacro("Falloff is " << this->Falloff << ": it must be a finite distance >= 0.");
+    vtkErrorMacro(<< mdcore::cat("Falloff is ", this->Falloff, ": it must be a finite distance >= 0."));
     return false;
   }
   if (!(this->MergeTolerance >= 0.0 && this->MergeTolerance <= 1.0))
   {
-    vtkErrorMacro("MergeTolerance is " << this->MergeTolerance << ": it must be a fraction in [0, 1].");
+    vtkErrorMacro(<< mdcore::cat("MergeTolerance is ", this->MergeTolerance, ": it must be a fraction in [0, 1]."));
     return false;
   }
   if (this->Source != CONSTANT)
@@ -361,8 +370,11 @@ bool vtkPaintStiffness::CheckInput(vtkPolyData* input)
     {
       if (!(std::isfinite(s) && s > 0.0))
       {
-        vtkErrorMacro("StiffnessRange is (" << this->StiffnessRange[0] << ", " << this->StiffnessRange[1]
-                                            << "): both ends must be finite numbers > 0.");
+        vtkErrorMacro(<< mdcore::cat("StiffnessRange is (",
+                        this->StiffnessRange[0],
+                        ", ",
+                        this->StiffnessRange[1],
+                        "): both ends must be finite numbers > 0."));
         return false;
       }
     }
@@ -376,41 +388,56 @@ bool vtkPaintStiffness::TriangulateAndWeld(Stroke& s)
   s.tris = Triangulate(input);
   if (s.tris.faces.rows() == 0)
   {
-    vtkErrorMacro("The input has no triangles, polygons or strips (" << input->GetNumberOfVerts() << " vertices, "
-                                                                     << input->GetNumberOfLines()
-                                                                     << " lines): nothing to paint.");
+    vtkErrorMacro(<< mdcore::cat("The input has no triangles, polygons or strips (",
+                    input->GetNumberOfVerts(),
+                    " vertices, ",
+                    input->GetNumberOfLines(),
+                    " lines): nothing to paint."));
     return false;
   }
   Eigen::Index face;
   int corner;
   if (FindPointBeyond(s.tris.faces, input->GetNumberOfPoints(), face, corner))
   {
-    vtkErrorMacro("Cell " << s.tris.cellOfTriangle[face] << " uses point " << s.tris.faces(face, corner)
-                          << " beyond the " << input->GetNumberOfPoints() << " points of the input.");
+    vtkErrorMacro(<< mdcore::cat("Cell ",
+                    s.tris.cellOfTriangle[face],
+                    " uses point ",
+                    s.tris.faces(face, corner),
+                    " beyond the ",
+                    input->GetNumberOfPoints(),
+                    " points of the input."));
     return false;
   }
   s.mesh->ShallowCopy(input);
   double x[3];
   if (const vtkIdType p = FirstNonFinitePoint(input, x); p >= 0)
   {
-    vtkErrorMacro("Input point " << p << " is not finite (" << x[0] << " " << x[1] << " " << x[2]
-                                 << "): PaintStiffness needs finite coordinates (fix or remove that point).");
+    vtkErrorMacro(<< mdcore::cat("Input point ",
+                    p,
+                    " is not finite (",
+                    x[0],
+                    " ",
+                    x[1],
+                    " ",
+                    x[2],
+                    "): PaintStiffness needs finite coordinates (fix or remove that point)."));
     return false;
   }
   s.unwelded = s.tris;
   WeldPoints(input, this->MergePoints, this->MergeTolerance, s.tris);
   if (s.tris.faces.rows() == 0)
   {
-    vtkErrorMacro("Every triangle of the input has two corners within MergeTolerance of each other ("
-                  << s.tris.numCollapsed
-                  << " triangles): nothing to paint; lower MergeTolerance or turn MergePoints off.");
+    vtkErrorMacro(<< mdcore::cat("Every triangle of the input has two corners within MergeTolerance of each other (",
+                    s.tris.numCollapsed,
+                    " triangles): nothing to paint; lower MergeTolerance or turn MergePoints off."));
     return false;
   }
   if (s.tris.numCollapsed > 0)
   {
-    vtkWarningMacro(<< s.tris.numCollapsed << " triangles have two corners merged by MergePoints (the first is cell "
-                    << s.tris.firstCollapsedCell
-                    << "): the distances leave them out, their cells take the distance of their corners.");
+    vtkWarningMacro(<< mdcore::cat(s.tris.numCollapsed,
+                      " triangles have two corners merged by MergePoints (the first is cell ",
+                      s.tris.firstCollapsedCell,
+                      "): the distances leave them out, their cells take the distance of their corners."));
   }
   s.k = s.cells ? input->GetNumberOfCells() : s.tris.weld.NumberOfVertices();
   s.kIn = s.cells ? input->GetNumberOfCells() : input->GetNumberOfPoints();
@@ -436,7 +463,7 @@ bool vtkPaintStiffness::ReadSelection(Stroke& s)
     std::string error;
     if (!SelectedTriangles(s.input, s.selection->GetNode(node), s.tris, flags, error))
     {
-      vtkErrorMacro("Selection node " << node << ": " << error << ".");
+      vtkErrorMacro(<< mdcore::cat("Selection node ", node, ": ", error, "."));
       return false;
     }
     if (const std::string beyond = IdsBeyondInput(s.input, s.selection->GetNode(node)); !beyond.empty())
@@ -451,16 +478,20 @@ bool vtkPaintStiffness::ReadSelection(Stroke& s)
   }
   if (!beyondNodes.empty())
   {
-    vtkWarningMacro(<< (beyondNodes.count == 1 ? "Selection node " : "Selection nodes ") << beyondNodes.ids() << ": "
-                    << firstBeyond << (beyondNodes.count == 1 ? "." : " (in the first of them)."));
+    vtkWarningMacro(<< mdcore::cat((beyondNodes.count == 1 ? "Selection node " : "Selection nodes "),
+                      beyondNodes.ids(),
+                      ": ",
+                      firstBeyond,
+                      (beyondNodes.count == 1 ? "." : " (in the first of them).")));
   }
   if (std::find(s.selectedTriangles.begin(), s.selectedTriangles.end(), 1) == s.selectedTriangles.end())
   {
-    vtkErrorMacro("The selection (" << s.selection->GetNumberOfNodes()
-                                    << " nodes) selects no cell of the input, so there is nothing to paint into '"
-                                    << s.name
-                                    << "' (a point selection selects the faces whose three points are all "
-                                       "selected). Disconnect it to paint everything.");
+    vtkErrorMacro(<< mdcore::cat("The selection (",
+                    s.selection->GetNumberOfNodes(),
+                    " nodes) selects no cell of the input, so there is nothing to paint into '",
+                    s.name,
+                    "' (a point selection selects the faces whose three points are all "
+                    "selected). Disconnect it to paint everything."));
     return false;
   }
   s.selected = SelectedElements(s.selectedTriangles, s.tris, s.cells, s.k);
@@ -482,27 +513,46 @@ bool vtkPaintStiffness::ReadExistingValues(Stroke& s)
   {
     if (other->GetAbstractArray(name.c_str()))
     {
-      vtkWarningMacro("Array '" << name << "' exists in the input's " << AssociationName(s.cells ? 0 : 1)
-                                << ", not in its " << AssociationName(this->Association)
-                                << ": painting a new array there over DefaultValue " << this->DefaultValue << ".");
+      vtkWarningMacro(<< mdcore::cat("Array '",
+                        name,
+                        "' exists in the input's ",
+                        AssociationName(s.cells ? 0 : 1),
+                        ", not in its ",
+                        AssociationName(this->Association),
+                        ": painting a new array there over DefaultValue ",
+                        this->DefaultValue,
+                        "."));
     }
     return true;
   }
   vtkDataArray* values = vtkDataArray::SafeDownCast(existing);
   if (!values || values->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
-                            << existing->GetNumberOfComponents() << " components"
-                            << (values ? "" : " and is not numeric")
-                            << "; PaintStiffness paints 1-component stiffness arrays (choose another "
-                               "ArrayName).");
+    vtkErrorMacro(<< mdcore::cat("Array '",
+                    name,
+                    "' (",
+                    AssociationName(this->Association),
+                    ") has ",
+                    existing->GetNumberOfComponents(),
+                    " components",
+                    (values ? "" : " and is not numeric"),
+                    "; PaintStiffness paints 1-component stiffness arrays (choose another "
+                    "ArrayName)."));
     return false;
   }
   if (values->GetNumberOfTuples() != s.kIn)
   {
-    vtkErrorMacro("Array '" << name << "' (" << AssociationName(this->Association) << ") has "
-                            << values->GetNumberOfTuples() << " tuples; the input has " << s.kIn << " " << where
-                            << "s: it cannot be painted (choose another ArrayName).");
+    vtkErrorMacro(<< mdcore::cat("Array '",
+                    name,
+                    "' (",
+                    AssociationName(this->Association),
+                    ") has ",
+                    values->GetNumberOfTuples(),
+                    " tuples; the input has ",
+                    s.kIn,
+                    " ",
+                    where,
+                    "s: it cannot be painted (choose another ArrayName)."));
     return false;
   }
   Eigen::VectorXd given(s.kIn);
@@ -511,8 +561,15 @@ bool vtkPaintStiffness::ReadExistingValues(Stroke& s)
     given[i] = values->GetComponent(i, 0);
     if (!(std::isfinite(given[i]) && given[i] > 0.0))
     {
-      vtkErrorMacro("Array '" << name << "' has the value " << given[i] << " at " << where << " " << i
-                              << "; stiffness must be a finite number > 0.");
+      vtkErrorMacro(<< mdcore::cat("Array '",
+                      name,
+                      "' has the value ",
+                      given[i],
+                      " at ",
+                      where,
+                      " ",
+                      i,
+                      "; stiffness must be a finite number > 0."));
       return false;
     }
   }
@@ -520,9 +577,13 @@ bool vtkPaintStiffness::ReadExistingValues(Stroke& s)
   s.old = s.cells ? given : GroupValues(given, s.tris.weld, &differing);
   if (!differing.empty())
   {
-    vtkWarningMacro("Array '" << name << "' differs between merged points in " << differing.count
-                              << (differing.count == 1 ? " group (its first point: " : " groups (their first points: ")
-                              << differing.ids() << "): each group gets the mean of its points (MergePoints).");
+    vtkWarningMacro(<< mdcore::cat("Array '",
+                      name,
+                      "' differs between merged points in ",
+                      differing.count,
+                      (differing.count == 1 ? " group (its first point: " : " groups (their first points: "),
+                      differing.ids(),
+                      "): each group gets the mean of its points (MergePoints)."));
   }
   return true;
 }
@@ -589,7 +650,7 @@ bool vtkPaintStiffness::UpdateGirth(Stroke& s)
   }
   if (!report.ok)
   {
-    vtkErrorMacro("Source Girth: " << report.error << ".");
+    vtkErrorMacro(<< mdcore::cat("Source Girth: ", report.error, "."));
     return false;
   }
   I.girthKey = key;
@@ -609,8 +670,11 @@ bool vtkPaintStiffness::TextureTarget(Stroke& s)
   if (!(std::isfinite(this->TextureRange[0]) && std::isfinite(this->TextureRange[1])) ||
       this->TextureRange[0] == this->TextureRange[1])
   {
-    vtkErrorMacro("TextureRange is (" << this->TextureRange[0] << ", " << this->TextureRange[1]
-                                      << "): it must be two different finite numbers.");
+    vtkErrorMacro(<< mdcore::cat("TextureRange is (",
+                    this->TextureRange[0],
+                    ", ",
+                    this->TextureRange[1],
+                    "): it must be two different finite numbers."));
     return false;
   }
   s.target = mdcore::remap(
@@ -632,8 +696,11 @@ vtkDataArray* vtkPaintStiffness::ReadTextureArray(vtkPolyData* input, int& assoc
   const bool points = association == vtkDataObject::FIELD_ASSOCIATION_POINTS;
   if (!points && association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
-    vtkErrorMacro("TextureArray '" << textureName << "' has the association " << association
-                                   << ", which is neither point nor cell data.");
+    vtkErrorMacro(<< mdcore::cat("TextureArray '",
+                    textureName,
+                    "' has the association ",
+                    association,
+                    ", which is neither point nor cell data."));
     return nullptr;
   }
   vtkDataSetAttributes* textureData = points ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
@@ -641,30 +708,47 @@ vtkDataArray* vtkPaintStiffness::ReadTextureArray(vtkPolyData* input, int& assoc
   vtkDataArray* texture = textureData->GetArray(textureName);
   if (!texture)
   {
-    vtkErrorMacro("TextureArray '" << textureName << "' is not in the input's " << AssociationName(association) << ".");
+    vtkErrorMacro(<< mdcore::cat(
+                    "TextureArray '", textureName, "' is not in the input's ", AssociationName(association), "."));
     return nullptr;
   }
   if (texture->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
-                                   << texture->GetNumberOfComponents()
-                                   << " components; it must be a scalar (e.g. make one with a Calculator).");
+    vtkErrorMacro(<< mdcore::cat("TextureArray '",
+                    textureName,
+                    "' (",
+                    AssociationName(association),
+                    ") has ",
+                    texture->GetNumberOfComponents(),
+                    " components; it must be a scalar (e.g. make one with a Calculator)."));
     return nullptr;
   }
   const vtkIdType textureCount = points ? input->GetNumberOfPoints() : input->GetNumberOfCells();
   if (texture->GetNumberOfTuples() != textureCount)
   {
-    vtkErrorMacro("TextureArray '" << textureName << "' (" << AssociationName(association) << ") has "
-                                   << texture->GetNumberOfTuples() << " tuples; the input has " << textureCount
-                                   << (points ? " points." : " cells."));
+    vtkErrorMacro(<< mdcore::cat("TextureArray '",
+                    textureName,
+                    "' (",
+                    AssociationName(association),
+                    ") has ",
+                    texture->GetNumberOfTuples(),
+                    " tuples; the input has ",
+                    textureCount,
+                    (points ? " points." : " cells.")));
     return nullptr;
   }
   for (vtkIdType i = 0; i < texture->GetNumberOfTuples(); ++i)
   {
     if (!std::isfinite(texture->GetComponent(i, 0)))
     {
-      vtkErrorMacro("TextureArray '" << textureName << "' has the value " << texture->GetComponent(i, 0) << " at "
-                                     << (points ? "point " : "cell ") << i << "; texture values must be finite.");
+      vtkErrorMacro(<< mdcore::cat("TextureArray '",
+                      textureName,
+                      "' has the value ",
+                      texture->GetComponent(i, 0),
+                      " at ",
+                      (points ? "point " : "cell "),
+                      i,
+                      "; texture values must be finite."));
       return nullptr;
     }
   }
@@ -708,9 +792,19 @@ bool vtkPaintStiffness::PaintValues(Stroke& s)
   const vtkIdType bad = FirstNonPositive(s.painted);
   if (bad >= 0)
   {
-    vtkErrorMacro("Painting '" << s.name << "' gives " << s.painted[bad] << " at " << (s.cells ? "cell" : "point")
-                               << " " << (s.cells ? bad : s.tris.weld.firstPoint[bad]) << " (old value " << s.old[bad]
-                               << ", target " << s.target[bad] << "): the result must be a finite number > 0.");
+    vtkErrorMacro(<< mdcore::cat("Painting '",
+                    s.name,
+                    "' gives ",
+                    s.painted[bad],
+                    " at ",
+                    (s.cells ? "cell" : "point"),
+                    " ",
+                    (s.cells ? bad : s.tris.weld.firstPoint[bad]),
+                    " (old value ",
+                    s.old[bad],
+                    ", target ",
+                    s.target[bad],
+                    "): the result must be a finite number > 0."));
     return false;
   }
   return true;
