@@ -7,15 +7,18 @@ vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}
   SOURCES
     vtkMaterialDeformAdapter.cxx
+    vtkMaterialDeformAnchors.cxx
     vtkMaterialDeformFreeComponents.cxx
     vtkMaterialDeformSolve.cxx
     vtkMaterialDeformParallelGather.cxx
     vtkMaterialDeformParallelScatter.cxx
     vtkMaterialDeformParallelDeform.cxx
     vtkMaterialDeformParallelLearn.cxx
+    vtkPaintStiffnessHelpers.cxx
   PRIVATE_HEADERS
     vtkMaterialDeformAdapter.h
     vtkMaterialDeformInternals.h
     vtkMaterialDeformParallel.h
-    vtkMaterialDeformParallelMesh.h)
+    vtkMaterialDeformParallelMesh.h
+    vtkPaintStiffnessHelpers.h)
 vtk_module_link(MaterialDeform::Filters PRIVATE MaterialDeformCore)

@@ -1,5 +1,6 @@
-// Private to vtkMaterialDeform's two implementation files (vtkMaterialDeform.cxx: properties,
-// the cache and Prepare; vtkMaterialDeformSolve.cxx: Deform): the filter's cached state.
+// Private to vtkMaterialDeform's implementation files (vtkMaterialDeform.cxx: properties, the
+// cache and Prepare; vtkMaterialDeformAnchors.cxx: Prepare's anchor step;
+// vtkMaterialDeformSolve.cxx: Deform): the filter's cached state.
 #ifndef vtkMaterialDeformInternals_h
 #define vtkMaterialDeformInternals_h
 
