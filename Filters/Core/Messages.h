@@ -25,7 +25,11 @@ inline void append(std::string& out, float value)
 }
 inline void append(std::string& out, const char* text)
 {
-  out += text;
+  out += text ? text : "(null)"; // a missing name must not end the message (or the program)
+}
+inline void append(std::string& out, char* text)
+{
+  append(out, static_cast<const char*>(text));
 }
 inline void append(std::string& out, const std::string& text)
 {
