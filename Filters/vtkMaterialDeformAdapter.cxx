@@ -725,13 +725,12 @@ std::vector<char> SelectedPointsOrCells(vtkPolyData* piece, vtkSelectionNode* no
       tris.faces.row(p).setConstant(static_cast<int>(p));
     }
     tris.cellOfTriangle.assign(static_cast<size_t>(n), -1);
-    WeldPoints(piece, false, 0.0, tris);
   }
   else
   {
     tris = Triangulate(piece);
-    WeldPoints(piece, false, 0.0, tris);
   }
+  WeldPoints(piece, false, 0.0, tris); // the identity: selections read one vertex per point
   std::vector<char> selected;
   std::string error; // one that cannot be applied selects nothing, which rank 0 reports
   SelectedTriangles(piece, node, tris, selected, error);
