@@ -395,16 +395,31 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
     transforms,
     out);
   // Valid (finite) transforms can still overflow: a huge translation or scale of a pinned anchor
-  // makes the right-hand side inf and the solve NaN. The points the solve wrote must be finite.
+  // makes the right-hand side inf and the solve NaN, and a carried point's face similarity
+  // multiplies deformed edges. Every point deform() wrote must be finite.
+  const auto overflowed = [&](int p)
+  {
+    return report.fail(cat("the deformed position of point ",
+      this->Problem.point_label(p),
+      " is not finite: the transforms overflow double precision (scale or translation too large)"));
+  };
   for (const std::vector<int>* written : { &this->PinnedPoint, &this->FreePoint })
   {
     for (const int p : *written)
     {
       if (!out.row(p).allFinite())
       {
-        return report.fail(cat("the deformed position of point ",
-          this->Problem.point_label(p),
-          " is not finite: the transforms overflow double precision (scale or translation too large)"));
+        return overflowed(p);
+      }
+    }
+  }
+  for (const Attachment& a : this->Carried)
+  {
+    for (const int p : a.points)
+    {
+      if (!out.row(p).allFinite())
+      {
+        return overflowed(p);
       }
     }
   }

@@ -207,3 +207,32 @@ TEST(FuzzRegressions, StiffnessScaleInvariance)
     EXPECT_LT((out - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff(), 1e-12) << factor;
   }
 }
+
+// Finding 4 (the 60 s CI fuzz run, a contract violation): a strip of 7 faces, the last one
+// (3, 4, 4) of zero area, so point 4 is carried by its nearest face of positive area. The second
+// deform() translates the pinned anchor 0 by 9.4e185: the solved points stay finite, but the carried point's
+// face similarity squares the deformed edges (normal of length sqrt(2 area)) and overflowed to
+// NaN with an ok report. Fix: deform() checks the carried points as well as the solved ones.
+TEST(FuzzRegressions, HugeTranslationOfACarriedPointFailsInsteadOfReturningNaN)
+{
+  const std::vector<uint8_t> bytes =
+    bytes_of("7ea3c8254a6f94b9163b6085aacf2c51769bc01d42678cb10e32587da2c724496e93b815496e93b8153a5f84a9ce2b50"
+             "759abf1c668bb00d32a6f132587da2c724496e93b815496e93b8153a5f84a9ce2b50759abf1c668bb00d32577ca1c623"
+             "0101020102000001");
+  EXPECT_EQ(mdfuzz::run_case(bytes), "");
+  mdfuzz::ByteReader in(bytes.data(), bytes.size());
+  const mdcore::TriangleMesh mesh = mdfuzz::decode_mesh(in);
+  const mdcore::DeformProblem problem = mdfuzz::decode_problem(in, mesh);
+  mdcore::MaterialDeformer deformer;
+  ASSERT_TRUE(deformer.prepare(problem).ok);
+  ASSERT_EQ(in.below(2), 1); // two deform() calls
+  mdcore::Points out;
+  const std::vector<mdcore::AnchorTransform> first = mdfuzz::decode_transforms(in, problem.numAnchors);
+  ASSERT_TRUE(deformer.deform(first, out, mdfuzz::decode_axes(in)).ok);
+  EXPECT_TRUE(out.allFinite());
+  const std::vector<mdcore::AnchorTransform> second = mdfuzz::decode_transforms(in, problem.numAnchors);
+  ASSERT_GT(std::abs(second[0].translation.z()), 1e185);
+  const mdcore::Report r = deformer.deform(second, out, mdfuzz::decode_axes(in));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("point 4 is not finite"), std::string::npos) << r.error;
+}
