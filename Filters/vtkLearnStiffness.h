@@ -107,13 +107,12 @@ public:
 
   ///@{
   /**
-   * Treat reference points closer than MergeTolerance as one vertex (default on), so the
-   * seams of textured OBJ files (ParaView's OBJ reader makes one point per vertex and texture
-   * coordinate), triangle soups and meshes split into patches learn as one surface: the dual
-   * edges cross the seams. The groups are found on the reference and applied to every pose (a
-   * group's vertex is at its lowest-numbered point, in the reference and in each pose; a pose
-   * that moves a group's points apart is still learned from the reference's groups). Triangles
-   * whose corners merge are left out of the learning (a warning names them) and get stiffness
+   * Treat coincident reference points, and those on open edges closer than MergeTolerance, as one vertex (default on),
+   * so the seams of textured OBJ files (ParaView's OBJ reader makes one point per vertex and texture coordinate),
+   * triangle soups and meshes split into patches learn as one surface: the dual edges cross the seams. The groups are
+   * found on the reference and applied to every pose (a group's vertex is at its lowest-numbered point, in the
+   * reference and in each pose; a pose that moves a group's points apart is still learned from the reference's groups).
+   * Triangles whose corners merge are left out of the learning (a warning names them) and get stiffness
    * 1. The outputs keep the reference's points and cells: every point of a group gets the
    * group's point value; the Edges output has every welded edge once (between the groups'
    * first points). Off: every point is its own vertex.

@@ -151,11 +151,11 @@ public:
 
   ///@{
   /**
-   * Treat input points closer than MergeTolerance as one vertex (default on): the seams of
-   * textured OBJ files, triangle soups and patch-split meshes then deform as one surface.
-   * The output keeps the input's points, cells and arrays; the points of one vertex get the
-   * same position (that of the vertex's lowest-numbered point, deformed). Point stiffness
-   * arrays take the mean over each vertex's points. Off: every point is its own vertex.
+   * Treat coincident input points, and those on open edges closer than MergeTolerance, as one vertex (default on): the
+   * seams of textured OBJ files, triangle soups and patch-split meshes then deform as one surface. The output keeps the
+   * input's points, cells and arrays; the points of one vertex get the same position (that of the vertex's
+   * lowest-numbered point, deformed). Point stiffness arrays take the mean over each vertex's points. Off: every point
+   * is its own vertex.
    */
   vtkSetMacro(MergePoints, bool);
   vtkGetMacro(MergePoints, bool);

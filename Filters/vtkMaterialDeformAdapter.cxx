@@ -183,32 +183,52 @@ bool AllFinite(vtkDataArray* coordinates)
 }
 
 /// The tolerance pass: vtkStaticPointLocator::MergePoints (the approach of
-/// vtkStaticCleanPolyData) over one point of every group of identical points. Returns the
-/// vertex of every group, vertices numbered in the order of their first points, and fills
+/// vtkStaticCleanPolyData) over one point of every group of identical points that lies on an
+/// open edge of the triangles in group ids (mdcore::open_edge_points): where the exact pass
+/// closed the surface, nothing is left to join, and a closed mesh skips the locator. Returns
+/// the vertex of every group, vertices numbered in the order of their first points, and fills
 /// `firstPoint` (#vertices).
 std::vector<int> MergeNearbyGroups(vtkPoints* points,
   const std::vector<long long>& firstOfGroup,
+  const std::vector<char>& openGroup,
   double distance,
   std::vector<vtkIdType>& firstPoint)
 {
   const vtkIdType numGroups = static_cast<vtkIdType>(firstOfGroup.size());
   std::vector<vtkIdType> leader(static_cast<size_t>(numGroups));
   std::iota(leader.begin(), leader.end(), vtkIdType(0));
-  if (distance > 0.0 && numGroups > 1)
+  std::vector<vtkIdType> openGroups;
+  for (vtkIdType g = 0; g < numGroups && distance > 0.0; ++g)
   {
-    vtkNew<vtkIdList> ids;
-    ids->SetNumberOfIds(numGroups);
-    std::copy(firstOfGroup.begin(), firstOfGroup.end(), ids->GetPointer(0));
+    if (openGroup[g])
+    {
+      openGroups.push_back(g);
+    }
+  }
+  const vtkIdType numOpen = static_cast<vtkIdType>(openGroups.size());
+  if (numOpen > 1)
+  {
+    vtkNew<vtkIdList> ids; // their first points
+    ids->SetNumberOfIds(numOpen);
+    for (vtkIdType r = 0; r < numOpen; ++r)
+    {
+      ids->SetId(r, firstOfGroup[openGroups[r]]);
+    }
     vtkNew<vtkPoints> representatives;
     representatives->SetDataType(points->GetDataType());
-    representatives->SetNumberOfPoints(numGroups);
+    representatives->SetNumberOfPoints(numOpen);
     points->GetData()->GetTuples(ids, representatives->GetData());
     vtkNew<vtkPolyData> cloud;
     cloud->SetPoints(representatives);
     vtkNew<vtkStaticPointLocator> locator;
     locator->SetDataSet(cloud);
     locator->BuildLocator();
-    locator->MergePoints(distance, leader.data());
+    std::vector<vtkIdType> merged(static_cast<size_t>(numOpen));
+    locator->MergePoints(distance, merged.data()); // representative r joins merged[r] <= r
+    for (vtkIdType r = 0; r < numOpen; ++r)
+    {
+      leader[openGroups[r]] = openGroups[merged[r]];
+    }
   }
   std::vector<int> vertexOfGroup(static_cast<size_t>(numGroups), -1);
   firstPoint.clear();
@@ -227,6 +247,17 @@ std::vector<int> MergeNearbyGroups(vtkPoints* points,
     vertexOfGroup[g] = vertexOfGroup[root];
   }
   return vertexOfGroup;
+}
+
+/// The triangles (in point ids) in the ids of the points' groups.
+mdcore::Faces GroupFaces(const mdcore::Faces& faces, const std::vector<int>& groupOfPoint)
+{
+  mdcore::Faces grouped(faces.rows(), 3);
+  for (Eigen::Index i = 0; i < faces.size(); ++i)
+  {
+    grouped.data()[i] = groupOfPoint[faces.data()[i]];
+  }
+  return grouped;
 }
 
 /// The triangles in vertex ids; those with two corners in one vertex (no area, no
@@ -283,8 +314,11 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   std::vector<long long> firstOfGroup;
   WithRealPointer(
     coordinates, [&](const auto* xyz) { mdcore::group_identical_points(xyz, n, groupOfPoint, firstOfGroup); });
-  const std::vector<int> vertexOfGroup =
-    MergeNearbyGroups(input->GetPoints(), firstOfGroup, tolerance * diagonal, weld.firstPoint);
+  const std::vector<int> vertexOfGroup = MergeNearbyGroups(input->GetPoints(),
+    firstOfGroup,
+    mdcore::open_edge_points(GroupFaces(tris.faces, groupOfPoint), static_cast<int>(firstOfGroup.size())),
+    tolerance * diagonal,
+    weld.firstPoint);
   if (weld.firstPoint.size() == firstOfGroup.size())
   {
     weld.vertexOfPoint = std::move(groupOfPoint); // the groups are the vertices

@@ -57,9 +57,9 @@ struct Triangulation
 /// input point ids; WeldPoints then fills the welding.
 Triangulation Triangulate(vtkPolyData* input);
 
-/// Welds the input's points closer than tolerance x (bounding-box diagonal) into one vertex
-/// (identical points by hashing, then vtkStaticPointLocator::MergePoints over one point of
-/// each group; merge false: the identity), rewrites the
+/// Welds the input's identical points (hashing) and then its points closer than tolerance x
+/// (bounding-box diagonal) on open edges (vtkStaticPointLocator::MergePoints over one point of
+/// each such group) into one vertex (merge false: the identity), rewrites the
 /// triangles (tris as Triangulate made it, in point ids) in vertex ids and drops those whose
 /// corners merged.
 void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation& tris);

@@ -191,15 +191,13 @@ public:
 
   ///@{
   /**
-   * Treat input points closer than MergeTolerance as one vertex (default on), so the seams of
-   * textured OBJ files (one point per vertex and texture coordinate), triangle soups and
-   * meshes split into patches paint as one surface: the distances, the falloff and the girth
-   * cross the seams. With Association = points every point of a group gets the same value
-   * (the existing array's values of a group are averaged, a warning names the groups where
-   * they differed; a point selection selects a group if it selects any of its points).
-   * Triangles whose corners merge are left out of the distances (a warning names them): their
-   * cells take the distance of their corners. The output keeps the input's points and cells.
-   * Off: every point is its own vertex.
+   * Treat coincident input points, and those on open edges closer than MergeTolerance, as one vertex (default on), so
+   * the seams of textured OBJ files (one point per vertex and texture coordinate), triangle soups and meshes split into
+   * patches paint as one surface: the distances, the falloff and the girth cross the seams. With Association = points
+   * every point of a group gets the same value (the existing array's values of a group are averaged, a warning names
+   * the groups where they differed; a point selection selects a group if it selects any of its points). Triangles whose
+   * corners merge are left out of the distances (a warning names them): their cells take the distance of their corners.
+   * The output keeps the input's points and cells. Off: every point is its own vertex.
    */
   vtkSetMacro(MergePoints, bool);
   vtkGetMacro(MergePoints, bool);

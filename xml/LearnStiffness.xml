@@ -70,7 +70,7 @@
       <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>
-          Treat reference points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one
+          Treat coincident reference points, and those on open edges closer than MergeTolerance, as one vertex, so the seams of textured OBJ files (one
           point per vertex and texture coordinate), triangle soups and meshes split into patches learn as one
           surface (bending is learned across the seams). The groups are found on the reference and applied to
           every pose, which must still have the reference's points and triangles. The outputs keep the

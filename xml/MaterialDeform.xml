@@ -271,7 +271,7 @@
       <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>
-          Treat points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one point per
+          Treat coincident points, and points on open (boundary) edges closer than MergeTolerance, as one vertex, so the seams of textured OBJ files (one point per
           vertex and texture coordinate), triangle soups and meshes split into patches deform as one surface. The
           output keeps the input's points, cells and arrays; coincident points end at the same position. A point
           stiffness array takes the mean over the merged points. Turn off to let coincident points move apart

@@ -166,7 +166,7 @@
       <IntVectorProperty name="MergePoints" command="SetMergePoints" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>
-          Treat points closer than MergeTolerance as one vertex, so the seams of textured OBJ files (one point per
+          Treat coincident points, and points on open (boundary) edges closer than MergeTolerance, as one vertex, so the seams of textured OBJ files (one point per
           vertex and texture coordinate), triangle soups and meshes split into patches paint as one surface: the
           falloff distance and the girth cross the seams. The output keeps the input's points and cells; with
           Association Points every point of a group gets the same value (an existing array's differing values

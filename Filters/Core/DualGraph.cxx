@@ -68,6 +68,58 @@ std::vector<DualEdge> dual_edges(const Faces& F, int numPoints)
   return duals;
 }
 
+std::vector<char> open_edge_points(const Faces& F, int numPoints)
+{
+  const int m = static_cast<int>(F.rows());
+  std::vector<char> open(static_cast<size_t>(numPoints), 0);
+  const auto proper = [&](int f) { return F(f, 0) != F(f, 1) && F(f, 1) != F(f, 2) && F(f, 0) != F(f, 2); };
+  // The two other corners of each proper face around each point (CSR): an edge (p, q) is closed
+  // when q appears exactly twice around p.
+  std::vector<int> start(static_cast<size_t>(numPoints) + 1, 0);
+  for (int f = 0; f < m; ++f)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      if (proper(f))
+      {
+        start[F(f, c) + 1] += 2;
+      }
+      else
+      {
+        open[F(f, c)] = 1;
+      }
+    }
+  }
+  for (int p = 0; p < numPoints; ++p)
+  {
+    start[p + 1] += start[p];
+  }
+  std::vector<int> around(static_cast<size_t>(start[numPoints]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int f = 0; f < m; ++f)
+  {
+    for (int c = 0; proper(f) && c < 3; ++c)
+    {
+      const int p = F(f, c);
+      around[fill[p]++] = F(f, (c + 1) % 3);
+      around[fill[p]++] = F(f, (c + 2) % 3);
+    }
+  }
+  for (int p = 0; p < numPoints; ++p)
+  {
+    int* first = around.data() + start[p];
+    int* last = around.data() + start[p + 1];
+    std::sort(first, last);
+    for (int* run = first; run != last && !open[p];)
+    {
+      int* end = std::upper_bound(run, last, *run);
+      open[p] = end - run != 2;
+      run = end;
+    }
+  }
+  return open;
+}
+
 Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> dual_edge_count_per_slot(const std::vector<DualEdge>& duals,
   int numFaces)
 {

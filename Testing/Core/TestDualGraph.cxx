@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <set>
 #include <tuple>
 
@@ -166,4 +168,56 @@ TEST(DualGraph, FourFacesOnAnEdgeGiveSixPairs)
   const auto duals = dual_edges(F, 6);
   EXPECT_EQ(duals.size(), 6u);
   expect_slots_match(F, duals);
+}
+
+// open_edge_points against a brute-force count of the faces on every edge.
+TEST(DualGraph, OpenEdgePointsAreTheEndsOfEdgesNotSharedByTwoFaces)
+{
+  const auto brute_force = [](const Faces& F, int n)
+  {
+    std::map<std::pair<int, int>, int> facesOnEdge;
+    std::vector<char> open(static_cast<size_t>(n), 0);
+    for (int f = 0; f < F.rows(); ++f)
+    {
+      if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2))
+      {
+        open[F(f, 0)] = open[F(f, 1)] = open[F(f, 2)] = 1;
+        continue;
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        const int a = F(f, c), b = F(f, (c + 1) % 3);
+        ++facesOnEdge[{ std::min(a, b), std::max(a, b) }];
+      }
+    }
+    for (const auto& [edge, count] : facesOnEdge)
+    {
+      if (count != 2)
+      {
+        open[edge.first] = open[edge.second] = 1;
+      }
+    }
+    return open;
+  };
+  // A closed torus: nothing open.
+  const TriangleMesh torus = make_torus(3.0, 1.0, 12, 6);
+  const int n = static_cast<int>(torus.V.rows());
+  EXPECT_EQ(open_edge_points(torus.F, n), std::vector<char>(static_cast<size_t>(n), 0));
+  // A grid: exactly its boundary points (2 (nx + ny) of them).
+  const TriangleMesh grid = make_grid(3.0, 2.0, 3, 2);
+  const std::vector<char> rim = open_edge_points(grid.F, static_cast<int>(grid.V.rows()));
+  EXPECT_EQ(std::count(rim.begin(), rim.end(), 1), 2 * (3 + 2));
+  EXPECT_EQ(rim, brute_force(grid.F, static_cast<int>(grid.V.rows())));
+  // The torus with a fin on edge (F(0,0), F(0,1)) to a new point, a face with a repeated corner
+  // and a point in no face: the fin's three points (its edge is non-manifold, its other two edges
+  // boundary) and the repeated face's two points, nothing else.
+  Faces F(torus.F.rows() + 2, 3);
+  F.topRows(torus.F.rows()) = torus.F;
+  F.row(torus.F.rows()) << torus.F(0, 0), torus.F(0, 1), n;
+  F.row(torus.F.rows() + 1) << torus.F(30, 0), torus.F(30, 0), torus.F(30, 1);
+  const std::vector<char> open = open_edge_points(F, n + 2);
+  EXPECT_EQ(std::count(open.begin(), open.end(), 1), 5);
+  EXPECT_EQ(open[n], 1);
+  EXPECT_EQ(open[n + 1], 0);
+  EXPECT_EQ(open, brute_force(F, n + 2));
 }

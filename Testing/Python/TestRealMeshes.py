@@ -12,7 +12,7 @@
    counted: the count can fail).
 3. A tube split into 4 patches (each with its own copies of the seam points, a .vtp) deforms like
    the welded tube; MergePoints off opens the seams; copies 1e-8 diag apart still merge, and do
-   not with MergeTolerance 0.
+   not with MergeTolerance 0; two vertices 1e-8 diag apart away from the open ends do not merge.
 4. FreeComponents: a small sphere 0.1 away from a bent tube's middle follows it rigidly (the rule
    q' + s R (x - q) checked against a numpy re-computation), KeepAtRest leaves it at rest and the
    tube's points bit-identical; an update (a new angle) re-uses the factorizations and the
@@ -444,6 +444,25 @@ out_n0, _ = run(d_n)
 spread_n0 = group_spread(points_of(out_n0), groups3)
 check(spread_n0 > 1e-3 * diag3,
       f"MergeTolerance 0: those copies do not merge, the seams open by {spread_n0 / diag3:.3g} diag")
+# Only open edges take part in the tolerance pass: on the welded (indexed) tube, a vertex moved
+# to 1e-8 diag of its neighbour along the tube (both far from the open ends) stays its own vertex,
+# so the result equals MergePoints off (joining them would drop their two triangles, with a
+# warning, and change the result).
+ring, step = na * (nz // 2), na  # vertex (nz/2, 0) and its neighbour one ring further
+Xc = Xw.copy()
+gap_dir = Xc[ring + step] - Xc[ring]
+Xc[ring] = Xc[ring + step] - 1e-8 * diag3 * gap_dir / np.linalg.norm(gap_dir)
+close = OpenDataFile(write_vtp(os.path.join(work, "tube-close-vertices.vtp"), Xc, Fw, {"AnchorId": anchor_w}))
+d_c = deform(close, **tube_props)
+out_c, text_c = run(d_c)
+d_c.MergePoints = 0
+out_c0, _ = run(d_c)
+Yc, Yc0 = points_of(out_c), points_of(out_c0)
+gap_c = float(np.linalg.norm(Yc - Yc0, axis=1).max())
+apart_c = float(np.linalg.norm(Yc[ring] - Yc[ring + step]))
+check(gap_c <= 1e-12 * diag3 and apart_c > 0 and "Warning" not in text_c,
+      f"two vertices 1e-8 diag apart on a closed part stay apart: {gap_c / diag3:.3g} diag from MergePoints off "
+      f"(<= 1e-12), {apart_c / diag3:.3g} diag apart after the deformation, messages {text_c.strip()[:200]!r}")
 
 # ---------------------------------------------------------------------------------------------
 # 4. FreeComponents: a small sphere next to a bent tube
