@@ -45,8 +45,11 @@ else ()
     PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif ()
 
-# The whole CoreTests under valgrind memcheck (not in sanitized builds: ASan and valgrind do not
-# mix). Label Valgrind: `ctest -L Valgrind` runs it alone, `ctest -LE Valgrind` skips it.
+# CoreTests under valgrind memcheck (not in sanitized builds: ASan and valgrind do not mix), all
+# but three long repetitions of paths other tests already take (about 80 % of the native time,
+# so of valgrind's ~100x: the brute-force drag sweep, the drag determinism reruns and the
+# refactorization loop); the ASan + UBSan suite runs them too. Label Valgrind: `ctest -L Valgrind`
+# runs it alone, `ctest -LE Valgrind` skips it.
 # valgrind.supp holds the only suppression needed: glibc's per-thread TLS blocks of threads that
 # are still alive (CHOLMOD's OpenMP pool) or whose stacks glibc caches, reported as "possibly lost".
 find_program(VALGRIND_EXECUTABLE valgrind)
@@ -55,6 +58,7 @@ if (VALGRIND_EXECUTABLE AND MATERIALDEFORM_SANITIZE STREQUAL "OFF")
     COMMAND "${VALGRIND_EXECUTABLE}" --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect,possible
             --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=1 --track-origins=yes
             "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp" --gen-suppressions=all
-            "$<TARGET_FILE:CoreTests>")
+            "$<TARGET_FILE:CoreTests>"
+            "--gtest_filter=-DragSolver.Fig9SolversAgreeWithBruteForce:DragSolver.Deterministic:SparseSPDSolver/SolverTest.NumericRefactorizationReusesTheAnalysis/*")
   set_tests_properties(Core.Valgrind PROPERTIES LABELS Valgrind TIMEOUT 1800)
 endif ()
