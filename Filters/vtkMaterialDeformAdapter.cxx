@@ -249,27 +249,24 @@ std::vector<int> MergeNearbyGroups(vtkPoints* points,
   return vertexOfGroup;
 }
 
-/// The triangles (in point ids) in the ids of the points' groups.
-mdcore::Faces GroupFaces(const mdcore::Faces& faces, const std::vector<int>& groupOfPoint)
+/// Rewrites the triangles' point ids in place through `idMap` (point -> group, or group ->
+/// vertex).
+void MapTriangles(mdcore::Faces& faces, const std::vector<int>& idMap)
 {
-  mdcore::Faces grouped(faces.rows(), 3);
   for (Eigen::Index i = 0; i < faces.size(); ++i)
   {
-    grouped.data()[i] = groupOfPoint[faces.data()[i]];
+    faces.data()[i] = idMap[faces.data()[i]];
   }
-  return grouped;
 }
 
-/// The triangles in vertex ids; those with two corners in one vertex (no area, no
-/// adjacency) are dropped and counted.
-void RewriteTriangles(Triangulation& tris)
+/// Drops the triangles (in vertex ids) with two corners in one vertex (no area, no
+/// adjacency), counting them.
+void DropCollapsedTriangles(Triangulation& tris)
 {
-  const std::vector<int>& vertexOfPoint = tris.weld.vertexOfPoint;
   Eigen::Index kept = 0;
   for (Eigen::Index f = 0; f < tris.faces.rows(); ++f)
   {
-    const int a = vertexOfPoint[tris.faces(f, 0)], b = vertexOfPoint[tris.faces(f, 1)],
-              c = vertexOfPoint[tris.faces(f, 2)];
+    const int a = tris.faces(f, 0), b = tris.faces(f, 1), c = tris.faces(f, 2);
     if (a == b || b == c || a == c)
     {
       if (tris.numCollapsed++ == 0)
@@ -314,27 +311,29 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   std::vector<long long> firstOfGroup;
   WithRealPointer(
     coordinates, [&](const auto* xyz) { mdcore::group_identical_points(xyz, n, groupOfPoint, firstOfGroup); });
+  const int numGroups = static_cast<int>(firstOfGroup.size());
+  if (numGroups < n)
+  {
+    MapTriangles(tris.faces, groupOfPoint); // in place: the weld's cold cost is first-touch memory
+  }
   const std::vector<int> vertexOfGroup = MergeNearbyGroups(input->GetPoints(),
     firstOfGroup,
-    mdcore::open_edge_points(GroupFaces(tris.faces, groupOfPoint), static_cast<int>(firstOfGroup.size())),
+    mdcore::open_edge_points(tris.faces, numGroups),
     tolerance * diagonal,
     weld.firstPoint);
-  if (weld.firstPoint.size() == firstOfGroup.size())
+  if (weld.NumberOfVertices() < numGroups)
   {
-    weld.vertexOfPoint = std::move(groupOfPoint); // the groups are the vertices
-  }
-  else
-  {
-    weld.vertexOfPoint.resize(static_cast<size_t>(n));
-    for (vtkIdType p = 0; p < n; ++p)
+    MapTriangles(tris.faces, vertexOfGroup);
+    for (int& id : groupOfPoint)
     {
-      weld.vertexOfPoint[p] = vertexOfGroup[groupOfPoint[p]];
+      id = vertexOfGroup[id];
     }
   }
+  weld.vertexOfPoint = std::move(groupOfPoint);
   weld.identity = weld.NumberOfVertices() == n;
   if (!weld.identity)
   {
-    RewriteTriangles(tris);
+    DropCollapsedTriangles(tris);
   }
 }
 

@@ -1,6 +1,7 @@
 #include "DualGraph.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace mdcore
 {
@@ -70,52 +71,39 @@ std::vector<DualEdge> dual_edges(const Faces& F, int numPoints)
 
 std::vector<char> open_edge_points(const Faces& F, int numPoints)
 {
-  const int m = static_cast<int>(F.rows());
+  // Around each point, XOR a hash of the far end of each of its edges in each face: a neighbour
+  // met an even number of times cancels. One word per point instead of a list of neighbours
+  // (the weld's cold cost is mostly first-touch memory). mix is a bijection with mix(0) = 0, so
+  // one or two odd neighbours (a boundary point of a surface) never cancel; three or more would
+  // need their 64-bit hashes to XOR to zero.
+  const auto hash = [](int q)
+  {
+    std::uint64_t h = static_cast<std::uint64_t>(q) + 1;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ULL;
+    h ^= h >> 33;
+    return h;
+  };
+  std::vector<std::uint64_t> odd(static_cast<size_t>(numPoints), 0);
   std::vector<char> open(static_cast<size_t>(numPoints), 0);
-  const auto proper = [&](int f) { return F(f, 0) != F(f, 1) && F(f, 1) != F(f, 2) && F(f, 0) != F(f, 2); };
-  // The two other corners of each proper face around each point (CSR): an edge (p, q) is closed
-  // when q appears exactly twice around p.
-  std::vector<int> start(static_cast<size_t>(numPoints) + 1, 0);
-  for (int f = 0; f < m; ++f)
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
   {
-    for (int c = 0; c < 3; ++c)
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    if (a == b || b == c || a == c)
     {
-      if (proper(f))
-      {
-        start[F(f, c) + 1] += 2;
-      }
-      else
-      {
-        open[F(f, c)] = 1;
-      }
+      open[a] = open[b] = open[c] = 1;
+      continue;
     }
+    const std::uint64_t ha = hash(a), hb = hash(b), hc = hash(c);
+    odd[a] ^= hb ^ hc;
+    odd[b] ^= ha ^ hc;
+    odd[c] ^= ha ^ hb;
   }
   for (int p = 0; p < numPoints; ++p)
   {
-    start[p + 1] += start[p];
-  }
-  std::vector<int> around(static_cast<size_t>(start[numPoints]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int f = 0; f < m; ++f)
-  {
-    for (int c = 0; proper(f) && c < 3; ++c)
-    {
-      const int p = F(f, c);
-      around[fill[p]++] = F(f, (c + 1) % 3);
-      around[fill[p]++] = F(f, (c + 2) % 3);
-    }
-  }
-  for (int p = 0; p < numPoints; ++p)
-  {
-    int* first = around.data() + start[p];
-    int* last = around.data() + start[p + 1];
-    std::sort(first, last);
-    for (int* run = first; run != last && !open[p];)
-    {
-      int* end = std::upper_bound(run, last, *run);
-      open[p] = end - run != 2;
-      run = end;
-    }
+    open[p] |= odd[p] != 0 ? 1 : 0;
   }
   return open;
 }

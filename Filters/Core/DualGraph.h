@@ -20,11 +20,13 @@ struct DualEdge
 /// Inputs: F #F by 3 triangles, numPoints = #V (every index must be in [0, numPoints)).
 std::vector<DualEdge> dual_edges(const Faces& F, int numPoints);
 
-/// #numPoints flags: 1 for the points of an open edge, one that is not shared by exactly two
-/// faces of F (a boundary or non-manifold edge), and for the corners of faces with a repeated
-/// corner; 0 for the rest (points in no face included). The weld's tolerance pass looks only
-/// at these points: two sides of a seam that did not join exactly are open there.
-/// Inputs as dual_edges. O(#F) time.
+/// #numPoints flags: 1 for the points of an open edge, one shared by an odd number of faces of F
+/// (a boundary edge, or a non-manifold edge of 3, 5, ... faces: the boundary of the faces' sum
+/// modulo 2), and for the corners of faces with a repeated corner; 0 for the rest (points in no
+/// face included). The weld's tolerance pass looks only at these points: the two sides of a
+/// seam that did not join exactly are open there. Exact on surfaces whose points have at most
+/// two open edges each; beyond that, hashed (a miss needs a 64-bit collision). Inputs as
+/// dual_edges. O(#F) time, one word per point.
 std::vector<char> open_edge_points(const Faces& F, int numPoints);
 
 /// For each face, how many dual edges it takes part in across each of its 3 edge slots

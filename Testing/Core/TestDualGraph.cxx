@@ -170,7 +170,7 @@ TEST(DualGraph, FourFacesOnAnEdgeGiveSixPairs)
   expect_slots_match(F, duals);
 }
 
-// open_edge_points against a brute-force count of the faces on every edge.
+// open_edge_points against a brute-force count of the faces on every edge (odd: open).
 TEST(DualGraph, OpenEdgePointsAreTheEndsOfEdgesNotSharedByTwoFaces)
 {
   const auto brute_force = [](const Faces& F, int n)
@@ -192,7 +192,7 @@ TEST(DualGraph, OpenEdgePointsAreTheEndsOfEdgesNotSharedByTwoFaces)
     }
     for (const auto& [edge, count] : facesOnEdge)
     {
-      if (count != 2)
+      if (count % 2 == 1)
       {
         open[edge.first] = open[edge.second] = 1;
       }
@@ -210,7 +210,7 @@ TEST(DualGraph, OpenEdgePointsAreTheEndsOfEdgesNotSharedByTwoFaces)
   EXPECT_EQ(rim, brute_force(grid.F, static_cast<int>(grid.V.rows())));
   // The torus with a fin on edge (F(0,0), F(0,1)) to a new point, a face with a repeated corner
   // and a point in no face: the fin's three points (its edge is non-manifold, its other two edges
-  // boundary) and the repeated face's two points, nothing else.
+  // boundary, 3 faces on the first) and the repeated face's two points, nothing else.
   Faces F(torus.F.rows() + 2, 3);
   F.topRows(torus.F.rows()) = torus.F;
   F.row(torus.F.rows()) << torus.F(0, 0), torus.F(0, 1), n;
@@ -220,4 +220,14 @@ TEST(DualGraph, OpenEdgePointsAreTheEndsOfEdgesNotSharedByTwoFaces)
   EXPECT_EQ(open[n], 1);
   EXPECT_EQ(open[n + 1], 0);
   EXPECT_EQ(open, brute_force(F, n + 2));
+  // A second fin on the same edge to the same apex, reversed: the edge has 4 faces, an even
+  // number, and the fins' other edges 2 each, so the fins' points are closed; only the
+  // repeated face's two points stay open.
+  Faces G(F.rows() + 1, 3);
+  G.topRows(F.rows()) = F;
+  G.row(F.rows()) << torus.F(0, 1), torus.F(0, 0), n;
+  const std::vector<char> even = open_edge_points(G, n + 2);
+  EXPECT_EQ(even, brute_force(G, n + 2));
+  EXPECT_EQ(std::count(even.begin(), even.end(), 1), 2);
+  EXPECT_EQ(even[n], 0);
 }
