@@ -1,5 +1,6 @@
 #include "vtkMaterialDeformAdapter.h"
 
+#include "vtkBoundingBox.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -291,7 +292,9 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   const vtkIdType n = input->GetNumberOfPoints();
   // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
   // coordinate, all points in one place) is not welded, so the core's message names it.
-  const double diagonal = n > 0 ? input->GetLength() : 0.0;
+  // The points' bounding box: VTK 9.1's vtkPolyData::GetLength walks the cells for it (a third
+  // of a soup's weld at 1M faces); VTK 9.3's defers to the points, as this does on both.
+  const double diagonal = n > 0 ? vtkBoundingBox(input->GetPoints()->GetBounds()).GetDiagonalLength() : 0.0;
   const bool weldable = merge && n > 0 && std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50 &&
                         (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
   vtkSmartPointer<vtkDataArray> coordinates = weldable ? RealCoordinates(input->GetPoints()) : nullptr;

@@ -57,12 +57,28 @@ public:
     this->Slots.assign(size, -1);
   }
 
-  /// The group of point p: an existing group at the same position, or a new one.
-  int insert(long long p, std::vector<long long>& firstPoint)
+  /// Fetches the slot of a point with this hash into the cache, and the first point of the
+  /// group it holds (the table and the points are far larger than the caches: the exact pass
+  /// waits on memory, and a point inserted a few steps later no longer does).
+  void prefetch(std::uint64_t hash, const std::vector<long long>& firstPoint) const
+  {
+    const int group = this->Slots[hash & (this->Slots.size() - 1)];
+    if (group >= 0)
+    {
+      __builtin_prefetch(this->Xyz + 3 * firstPoint[group]);
+    }
+  }
+  void prefetch_slot(std::uint64_t hash) const
+  {
+    __builtin_prefetch(this->Slots.data() + (hash & (this->Slots.size() - 1)));
+  }
+
+  /// The group of point p (its hash given): an existing group at the same position, or a new one.
+  int insert(long long p, std::uint64_t hash, std::vector<long long>& firstPoint)
   {
     const Scalar* x = this->Xyz + 3 * p;
     const std::size_t mask = this->Slots.size() - 1;
-    for (std::size_t slot = point_hash(x) & mask;; slot = (slot + 1) & mask)
+    for (std::size_t slot = hash & mask;; slot = (slot + 1) & mask)
     {
       const int group = this->Slots[slot];
       if (group < 0)
@@ -113,9 +129,28 @@ void group_identical_points(const Scalar* xyz,
   firstPoint.clear();
   // Sized for a few points per position (soups, textured OBJ files); it doubles as needed.
   GroupTable<Scalar> table(xyz, std::max(n / 4, 1LL));
+  // Software pipeline: the slot of point p + 16 and the group point of p + 8 are fetched while
+  // p is inserted (hashes kept in a ring of 16).
+  constexpr long long Ahead = 16, Half = 8;
+  std::uint64_t ring[Ahead];
+  for (long long p = 0; p < std::min(n, Ahead); ++p)
+  {
+    ring[p] = point_hash(xyz + 3 * p);
+    table.prefetch_slot(ring[p]);
+  }
   for (long long p = 0; p < n; ++p)
   {
-    groupOfPoint[static_cast<std::size_t>(p)] = table.insert(p, firstPoint);
+    if (p + Half < n)
+    {
+      table.prefetch(ring[(p + Half) % Ahead], firstPoint);
+    }
+    const std::uint64_t hash = ring[p % Ahead];
+    if (p + Ahead < n)
+    {
+      ring[p % Ahead] = point_hash(xyz + 3 * (p + Ahead));
+      table.prefetch_slot(ring[p % Ahead]);
+    }
+    groupOfPoint[static_cast<std::size_t>(p)] = table.insert(p, hash, firstPoint);
   }
 }
 
