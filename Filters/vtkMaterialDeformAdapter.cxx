@@ -1,6 +1,5 @@
 #include "vtkMaterialDeformAdapter.h"
 
-#include "vtkBoundingBox.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -31,6 +30,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace vtkMaterialDeformDetail
@@ -168,19 +168,30 @@ void WithRealPointer(vtkDataArray* coordinates, Function&& f)
   }
 }
 
-bool AllFinite(vtkDataArray* coordinates)
+/// The diagonal of the coordinates' bounding box, or NaN if a coordinate is not finite. One pass
+/// over the values: vtkPoints::GetBounds took 160 ms on a 3M-point soup here (the weld's
+/// largest cold step at 1M faces), this loop about 10 ms.
+double FiniteDiagonal(vtkDataArray* coordinates)
 {
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   bool finite = true;
   WithRealPointer(coordinates,
     [&](const auto* x)
     {
-      const vtkIdType values = 3 * coordinates->GetNumberOfTuples();
-      for (vtkIdType i = 0; i < values; ++i)
+      const vtkIdType n = coordinates->GetNumberOfTuples();
+      for (vtkIdType p = 0; p < n; ++p, x += 3)
       {
-        finite &= std::isfinite(x[i]);
+        for (int c = 0; c < 3; ++c)
+        {
+          finite &= std::isfinite(x[c]);
+          lo[c] = std::min<double>(lo[c], x[c]);
+          hi[c] = std::max<double>(hi[c], x[c]);
+        }
       }
     });
-  return finite;
+  return finite ? std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                            (hi[2] - lo[2]) * (hi[2] - lo[2]))
+                : std::numeric_limits<double>::quiet_NaN();
 }
 
 /// The tolerance pass: vtkStaticPointLocator::MergePoints (the approach of
@@ -292,13 +303,11 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   const vtkIdType n = input->GetNumberOfPoints();
   // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
   // coordinate, all points in one place) is not welded, so the core's message names it.
-  // The points' bounding box: VTK 9.1's vtkPolyData::GetLength walks the cells for it (a third
-  // of a soup's weld at 1M faces); VTK 9.3's defers to the points, as this does on both.
-  const double diagonal = n > 0 ? vtkBoundingBox(input->GetPoints()->GetBounds()).GetDiagonalLength() : 0.0;
-  const bool weldable = merge && n > 0 && std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50 &&
-                        (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
-  vtkSmartPointer<vtkDataArray> coordinates = weldable ? RealCoordinates(input->GetPoints()) : nullptr;
-  if (!weldable || !AllFinite(coordinates)) // the bounds skip NaN
+  const bool indexed =
+    merge && n > 0 && (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
+  vtkSmartPointer<vtkDataArray> coordinates = indexed ? RealCoordinates(input->GetPoints()) : nullptr;
+  const double diagonal = indexed ? FiniteDiagonal(coordinates) : 0.0;
+  if (!(std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50))
   {
     weld.vertexOfPoint.resize(static_cast<size_t>(n));
     std::iota(weld.vertexOfPoint.begin(), weld.vertexOfPoint.end(), 0);
