@@ -97,6 +97,12 @@ if (MATERIALDEFORM_FUZZ)
   return()
 endif ()
 find_package(ParaView REQUIRED)
+# Install in ParaView's own layout whatever the prefix (Debian: lib/x86_64-linux-gnu), so that
+# `cmake --install --prefix /usr` puts the plugin where ParaView looks for it by name.
+# The build tree follows the same layout (paraview_plugin_build uses it for both).
+file(RELATIVE_PATH _md_paraview_libdir "${ParaView_PREFIX_PATH}" "${ParaView_DIR}/../..")
+set(MATERIALDEFORM_INSTALL_LIBDIR "${_md_paraview_libdir}" CACHE PATH
+  "Library directory of the plugin, relative to the prefix (default: ParaView's)")
 include(GNUInstallDirs)
 set(BUILD_SHARED_LIBS ON) # otherwise the plugin is a static archive
 
@@ -110,8 +116,19 @@ paraview_plugin_scan(
 paraview_plugin_build(
   PLUGINS ${plugins}
   RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
-  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
-  LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}")
+  LIBRARY_DESTINATION "${MATERIALDEFORM_INSTALL_LIBDIR}"
+  LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
+  # Runtime files only, all in one install component (`python` has the rest): no
+  # headers; the plugins XML goes with the plugin, not to "development".
+  PLUGINS_COMPONENT paraview_plugins
+  INSTALL_HEADERS OFF
+  TARGET_COMPONENT paraview_plugins)
+
+# Python wrapping of the filters module: `from materialdeformation import vtkMaterialDeform`
+# in pvpython, pvbatch and Debian's python3 (where ParaView's vtkmodules live).
+if (PARAVIEW_USE_PYTHON)
+  add_subdirectory(Plugin/Python)
+endif ()
 
 if (BUILD_TESTING)
   add_subdirectory(Testing)

@@ -1,7 +1,7 @@
 """Runs every figure example and reports which passed. Usage (python3 or pvpython):
 
     python3 examples/run_all.py \
-        --plugin build/lib/paraview-5.11/plugins/MaterialDeformation/MaterialDeformation.so
+        --plugin build/lib/x86_64-linux-gnu/paraview-5.11/plugins/MaterialDeformation/MaterialDeformation.so
 
 Prints each example's measured numbers; exits non-zero if any example fails.
 """

@@ -7,7 +7,8 @@ add_test(NAME MaterialDeform.Docs.ReadmeExamples
           --pvpython "${PVPYTHON_EXECUTABLE}")
 # Open MPI refuses root and more ranks than cores unless told (the README's mpiexec block).
 set_tests_properties(MaterialDeform.Docs.ReadmeExamples PROPERTIES TIMEOUT 900
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;PYTHONPATH=${CMAKE_BINARY_DIR}/${PARAVIEW_PYTHONPATH}")
+# (PYTHONPATH: the README's environment line for the wrapped classes, "VTK in Python".)
 
 # The quick start's demo, which writes the README's first picture (Data/Images/tentacle_demo.png
 # is a copy of its demo.png) and checks that the material moves the curl toward the tip.

@@ -17,7 +17,7 @@ import subprocess
 import sys
 import tempfile
 
-PLUGIN_PATHS = ("build/lib/paraview-5.11/plugins/MaterialDeformation/MaterialDeformation.so",
+PLUGIN_PATHS = ("build/lib/x86_64-linux-gnu/paraview-5.11/plugins/MaterialDeformation/MaterialDeformation.so",
                 "/path/to/MaterialDeformation.so")
 ERROR = re.compile(r"Traceback|ERR\||^ERROR:|\bError:|Segmentation fault", re.MULTILINE)
 SKIP = re.compile(r"(^|\s)\./\.ci/|apt(-get)? install|cmake ")

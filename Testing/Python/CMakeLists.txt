@@ -42,6 +42,30 @@ add_test(NAME MaterialDeform.Python.PluginPath
 set_tests_properties(MaterialDeform.Python.PluginPath PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "Traceback"
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:MaterialDeformation>")
 
+# The Python-wrapped classes (package `materialdeformation`, Plugin/Python), found as the README
+# says: the build tree's Python directory on PYTHONPATH and nothing else.
+if (TARGET vtkMaterialDeformFiltersPython)
+  set(_md_pythonpath "PYTHONPATH=${CMAKE_BINARY_DIR}/${PARAVIEW_PYTHONPATH}")
+  # A plain VTK pipeline against the proxies' output (1e-12 relative), in pvbatch.
+  find_program(PVBATCH_EXECUTABLE pvbatch)
+  if (PVBATCH_EXECUTABLE)
+    set(_md_wrapped_runner "${PVBATCH_EXECUTABLE}")
+  else ()
+    set(_md_wrapped_runner "${PVPYTHON_EXECUTABLE}")
+  endif ()
+  add_test(NAME MaterialDeform.Python.TestWrappedPipeline
+    COMMAND "${_md_wrapped_runner}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestWrappedPipeline.py" "$<TARGET_FILE:MaterialDeformation>")
+  set_tests_properties(MaterialDeform.Python.TestWrappedPipeline PROPERTIES TIMEOUT 300 ENVIRONMENT "${_md_pythonpath}"
+    PASS_REGULAR_EXPRESSION "WRAPPED-PIPELINE-OK" FAIL_REGULAR_EXPRESSION "WRAPPED-PIPELINE-FAILED;Traceback")
+  # A VTK regression image test of the wrapped classes, in pvpython.
+  add_test(NAME MaterialDeform.Python.TestWrappedRender
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/TestWrappedRender.py"
+            "${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestWrappedRender.png" "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(MaterialDeform.Python.TestWrappedRender PROPERTIES TIMEOUT 300 ENVIRONMENT "${_md_pythonpath}"
+    PASS_REGULAR_EXPRESSION "WRAPPED-RENDER-OK" FAIL_REGULAR_EXPRESSION "WRAPPED-RENDER-FAILED;Traceback")
+endif ()
+
 # The GUI: `paraview` loads the plugin at start-up and applies the filters (under Xvfb). --dr
 # (no user settings): a plugin auto-loaded from the user's settings (e.g. another build's) would
 # be used instead of this build's.
