@@ -98,7 +98,7 @@ if (MATERIALDEFORM_FUZZ)
 endif ()
 find_package(ParaView REQUIRED)
 # Install in ParaView's own layout whatever the prefix (Debian: lib/x86_64-linux-gnu), so that
-# `cmake --install --prefix /usr` puts the plugin where ParaView looks for it by name.
+# `cmake --install --prefix /usr` and the .deb put the plugin where ParaView looks for it by name.
 # The build tree follows the same layout (paraview_plugin_build uses it for both).
 file(RELATIVE_PATH _md_paraview_libdir "${ParaView_PREFIX_PATH}" "${ParaView_DIR}/../..")
 set(MATERIALDEFORM_INSTALL_LIBDIR "${_md_paraview_libdir}" CACHE PATH
@@ -122,7 +122,10 @@ paraview_plugin_build(
   # headers; the plugins XML goes with the plugin, not to "development".
   PLUGINS_COMPONENT paraview_plugins
   INSTALL_HEADERS OFF
-  TARGET_COMPONENT paraview_plugins)
+  TARGET_COMPONENT paraview_plugins
+  # <plugins>/MaterialDeformation.plugins.xml: lists the plugin for ParaView's plugin manager
+  # (read through bin/paraview.conf, see Plugin/CMakeLists.txt).
+  PLUGINS_FILE_NAME "MaterialDeformation.plugins.xml")
 
 # Python wrapping of the filters module: `from materialdeformation import vtkMaterialDeform`
 # in pvpython, pvbatch and Debian's python3 (where ParaView's vtkmodules live).
@@ -134,3 +137,6 @@ if (BUILD_TESTING)
   add_subdirectory(Testing)
   add_subdirectory(examples)
 endif ()
+
+# Debian package (cpack -G DEB in the build tree; .ci/package builds and checks it).
+include(Plugin/Packaging.cmake)

@@ -33,3 +33,26 @@ if (PARAVIEW_USE_QT)
   target_link_libraries(MaterialDeformation PRIVATE MaterialDeformCore)
   target_include_directories(MaterialDeformation PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 endif ()
+
+# ParaView 5.11 lists the plugins it can load by name (Tools > Manage Plugins,
+# LoadDistributedPlugin) from the XML files named, one per line, in <bindir>/paraview.conf
+# (vtkPVPluginTracker::LoadPluginConfigurationXMLs("paraview"), in paraview, pvpython, pvbatch
+# and pvserver alike). Debian's paraview ships no paraview.conf, so we install one naming our
+# MaterialDeformation.plugins.xml, by a path relative to the bin directory. Off by default
+# when ParaView's prefix already has one (e.g. an upstream binary install): ours would replace it.
+if (EXISTS "${ParaView_PREFIX_PATH}/${CMAKE_INSTALL_BINDIR}/paraview.conf")
+  set(_md_conf_default OFF)
+else ()
+  set(_md_conf_default ON)
+endif ()
+option(MATERIALDEFORM_INSTALL_PARAVIEW_CONF
+  "Install <bindir>/paraview.conf listing the plugin for ParaView's plugin manager" ${_md_conf_default})
+if (MATERIALDEFORM_INSTALL_PARAVIEW_CONF)
+  file(RELATIVE_PATH _md_plugins_xml "/prefix/${CMAKE_INSTALL_BINDIR}"
+    "/prefix/${MATERIALDEFORM_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/MaterialDeformation.plugins.xml")
+  file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/paraview.conf" CONTENT "${_md_plugins_xml}\n")
+  install(
+    FILES "${CMAKE_CURRENT_BINARY_DIR}/paraview.conf"
+    DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    COMPONENT paraview_plugins)
+endif ()
