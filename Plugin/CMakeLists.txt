@@ -3,7 +3,7 @@
 set(_md_ui_interfaces)
 set(_md_ui_sources)
 if (PARAVIEW_USE_QT)
-  find_package(Qt5 REQUIRED COMPONENTS Widgets)
+  find_package(${MATERIALDEFORM_QT} REQUIRED COMPONENTS Widgets)
   set(CMAKE_AUTOMOC ON)
   paraview_plugin_add_auto_start(
     CLASS_NAME pqMaterialDeformBehavior

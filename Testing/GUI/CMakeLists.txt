@@ -2,7 +2,7 @@
 # only views (pqCoreTestUtility::CompareImage(QWidget*) calls qFatal for any other widget), so
 # this captures the properties panel itself. Loaded only by that test; inactive unless
 # MATERIALDEFORM_GUI_PANEL_BASELINE is set.
-find_package(Qt5 REQUIRED COMPONENTS Widgets)
+find_package(${MATERIALDEFORM_QT} REQUIRED COMPONENTS Widgets)
 set(CMAKE_AUTOMOC ON)
 paraview_plugin_add_auto_start(
   CLASS_NAME pqMaterialDeformGUITesting
