@@ -19,6 +19,7 @@
 #include "vtkStaticCellLocator.h"
 #include "vtkStaticPointLocator.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkVersionMacros.h" // VTK_VERSION_NUMBER
 #include "vtkAOSDataArrayTemplate.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
@@ -107,7 +108,13 @@ Triangulation Triangulate(vtkPolyData* input)
       }
       polygon->Initialize(static_cast<int>(npts), const_cast<vtkIdType*>(pts), input->GetPoints());
       triIds->Reset();
+      // Local ids (into pts) in triples either way; VTK 9.3 (ParaView 5.13, Debian 13) deprecates
+      // vtkPolygon::Triangulate(vtkIdList*), which VTK 9.2 (ParaView 5.11, Debian 12) only has.
+#if VTK_VERSION_NUMBER >= VTK_VERSION_CHECK(9, 3, 0)
+      polygon->TriangulateLocalIds(0, triIds);
+#else
       polygon->Triangulate(triIds);
+#endif
       for (vtkIdType j = 0; j + 2 < triIds->GetNumberOfIds(); j += 3)
       {
         tri.insert(
