@@ -16,7 +16,8 @@ from vtkmodules.numpy_interface import dataset_adapter as dsa
 
 plugin, outdir = sys.argv[1], sys.argv[2]
 os.makedirs(outdir, exist_ok=True)
-LoadPlugin(plugin, remote=False, ns=globals())
+# Absolute: ParaView 5.13 (Debian 13) does not load a plugin given by a relative path; 5.11 does.
+LoadPlugin(os.path.abspath(plugin), remote=False, ns=globals())
 
 # ---- a capped tube along +x whose radius tapers from 1 at the base to 0.12 at the tip
 tentacle = ProgrammableSource(OutputDataSetType='vtkPolyData')

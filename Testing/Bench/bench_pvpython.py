@@ -3,13 +3,15 @@ generated spheres of about 15k, 60k and 230k faces. Prints a table.
 
     pvpython --force-offscreen-rendering Testing/Bench/bench_pvpython.py <MaterialDeformation.so>
 """
+import os
 import statistics
 import sys
 import time
 
 from paraview.simple import *  # noqa: F401,F403
 
-LoadPlugin(sys.argv[1], remote=False, ns=globals())
+# Absolute: ParaView 5.13 (Debian 13) does not load a plugin given by a relative path; 5.11 does.
+LoadPlugin(os.path.abspath(sys.argv[1]), remote=False, ns=globals())
 print(f"{'faces':>8} {'prepare ms':>11} {'update ms (median of 20)':>25} {'update ms (min)':>16}")
 for resolution in (88, 174, 340):
     mesh = Sphere(ThetaResolution=resolution, PhiResolution=resolution)

@@ -218,12 +218,14 @@ Xt, Ft, UVt = torus()
 nu, nv = 48, 16
 with open(os.path.join(work, "torus-indexed.obj"), "w") as f:
     f.write("# MaterialDeformation TestRealMeshes: torus, indexed\n")
-    f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in Xt)
+    # float(): repr of a NumPy 2 scalar (Debian 13) is "np.float64(...)", not the number.
+    f.writelines(f"v {float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in Xt)
     f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in Ft)
 with open(os.path.join(work, "torus-textured.obj"), "w") as f:
     # Per-patch texture coordinates: a (nu + 1) x (nv + 1) grid with seams where the torus wraps.
     f.write("# MaterialDeformation TestRealMeshes: torus, textured\n")
-    f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in Xt)
+    # float(): repr of a NumPy 2 scalar (Debian 13) is "np.float64(...)", not the number.
+    f.writelines(f"v {float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in Xt)
     f.writelines(f"vt {a / nu!r} {b / nv!r}\n" for a in range(nu + 1) for b in range(nv + 1))
     f.writelines("f " + " ".join(f"{p + 1}/{a * (nv + 1) + b + 1}" for p, (a, b) in zip(face, uv)) + "\n"
                  for face, uv in zip(Ft, UVt))
@@ -267,7 +269,11 @@ check(out_tex.VTKObject.GetPoints().GetDataType() == 11 and gap <= 1e-9 * diag1,
       f"diag (<= 1e-9)")
 d_same = deform(textured_obj, anchors1, OutputPointsPrecision="Same as input", **common)
 out_same, _ = run(d_same)
-check(out_same.VTKObject.GetPoints().GetDataType() == 10, "OutputPointsPrecision 'Same as input' keeps float points")
+# The input's type: float from VTK 9.2's OBJ reader (ParaView 5.11, Debian 12), double from VTK
+# 9.3's (ParaView 5.13, Debian 13).
+in_type = rest_tex.VTKObject.GetPoints().GetDataType()
+check(out_same.VTKObject.GetPoints().GetDataType() == in_type,
+      f"OutputPointsPrecision 'Same as input' keeps the input's points type ({'float' if in_type == 10 else 'double'})")
 groups1 = coincident_groups(Rt)
 spread = group_spread(Yt, groups1)
 check(spread <= 1e-12 * diag1,

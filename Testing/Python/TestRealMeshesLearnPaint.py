@@ -54,7 +54,8 @@ poses = [P.astype(np.float32).astype(float) for P in L.finger_poses(V, 6, 11)]
 def write_obj(path, P, textured):
     with open(path, "w") as f:
         f.write("# MaterialDeformation test mesh\n")
-        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in P)
+        # float(): repr of a NumPy 2 scalar (Debian 13) is "np.float64(...)", not the number.
+        f.writelines(f"v {float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in P)
         if textured:
             # Per-face texture coordinates: face i corner c uses vt 3 i + c (an atlas of separate
             # triangles), so no corner's (vertex, texture coordinate) pair repeats.
