@@ -109,6 +109,15 @@ void pqMaterialDeformGUITesting::snapshot()
     {
       main->resizeDocks({ static_cast<QDockWidget*>(dock) }, { 460 }, Qt::Horizontal);
     }
+    // ParaView 5.13 (Debian 13) pops up the floating Output Messages dock on the errors this
+    // session provokes on purpose (bad DragAnchor indices); 5.11 does not. Not part of the capture.
+    for (QDockWidget* floating : main->findChildren<QDockWidget*>())
+    {
+      if (floating->isFloating() && floating->windowTitle() == QLatin1String("Output Messages"))
+      {
+        floating->hide();
+      }
+    }
     settle();
     for (pqHandlePropertyWidget* handle : panel->findChildren<pqHandlePropertyWidget*>())
     {

@@ -75,13 +75,20 @@ if (PARAVIEW_EXECUTABLE)
   # baseline image: captured by the test-only plugin MaterialDeformGUITesting (Testing/GUI),
   # which quits the application (no --exit).
   if (TARGET MaterialDeformGUITesting)
+    # The whole main window differs between ParaView 5.11 (Qt 5, Debian 12) and 5.13 (Qt 6,
+    # Debian 13: other toolbars, fonts and widget sizes), so 5.13 has its own baseline.
+    if (ParaView_VERSION VERSION_GREATER_EQUAL "5.13")
+      set(gui_panel_baseline "TestGUIPanel-5.13.png")
+    else ()
+      set(gui_panel_baseline "TestGUIPanel.png")
+    endif ()
     add_test(NAME MaterialDeform.GUI.Panel
       COMMAND "${PARAVIEW_EXECUTABLE}" --dr
               "--plugin-search-paths=$<TARGET_FILE_DIR:MaterialDeformation>,$<TARGET_FILE_DIR:MaterialDeformGUITesting>"
               --plugins=MaterialDeformation,MaterialDeformGUITesting
               "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIDrag.py")
     set_tests_properties(MaterialDeform.GUI.Panel PROPERTIES TIMEOUT 180
-      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary;MATERIALDEFORM_GUI_PANEL_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIPanel.png;MATERIALDEFORM_GUI_PANEL_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
+      ENVIRONMENT "GUI_DRAG_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/TestGUIDrag.png;GUI_DRAG_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary;MATERIALDEFORM_GUI_PANEL_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline/${gui_panel_baseline};MATERIALDEFORM_GUI_PANEL_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
       PASS_REGULAR_EXPRESSION "GUI-PANEL-OK"
       FAIL_REGULAR_EXPRESSION "GUI-PANEL-FAILED;GUI-DRAG-FAILED;Aborting;Traceback")
   endif ()
