@@ -20,7 +20,7 @@ option(MATERIALDEFORM_FUZZ "Build only the core, its tests and the libFuzzer tar
 if (MATERIALDEFORM_FUZZ)
   if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "MATERIALDEFORM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
-      "-DCMAKE_C_COMPILER=clang (packages clang, libclang-rt-14-dev)")
+      "-DCMAKE_C_COMPILER=clang (packages clang and libclang-rt-14-dev on Debian 12, libclang-rt-dev on 13)")
   endif ()
   set(MATERIALDEFORM_SANITIZE "address-undefined" CACHE STRING "" FORCE)
 endif ()
@@ -96,6 +96,8 @@ if (MATERIALDEFORM_FUZZ)
   endif ()
   return()
 endif ()
+# Debian 13: a workaround for ParaView's Python CMake exports there (see the file).
+include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/ParaViewPythonExports.cmake")
 find_package(ParaView REQUIRED)
 # Install in ParaView's own layout whatever the prefix (Debian: lib/x86_64-linux-gnu), so that
 # `cmake --install --prefix /usr` and the .deb put the plugin where ParaView looks for it by name.
@@ -103,6 +105,18 @@ find_package(ParaView REQUIRED)
 file(RELATIVE_PATH _md_paraview_libdir "${ParaView_PREFIX_PATH}" "${ParaView_DIR}/../..")
 set(MATERIALDEFORM_INSTALL_LIBDIR "${_md_paraview_libdir}" CACHE PATH
   "Library directory of the plugin, relative to the prefix (default: ParaView's)")
+materialdeform_fix_python_exports()
+if (_md_python_target_fixes)
+  list(LENGTH _md_python_target_fixes _md_count)
+  message(STATUS "ParaView's Python module targets: ${_md_count} IMPORTED_LOCATIONs set to the installed *.cpython-*.so files")
+endif ()
+# The Qt ParaView's GUI was built with: Qt 5 for ParaView 5.11 (Debian 12), Qt 6 for 5.13
+# (Debian 13). ParaView >= 5.12 says which in PARAVIEW_QT_MAJOR_VERSION; 5.11 is Qt 5 only.
+if (DEFINED PARAVIEW_QT_MAJOR_VERSION)
+  set(MATERIALDEFORM_QT "Qt${PARAVIEW_QT_MAJOR_VERSION}")
+else ()
+  set(MATERIALDEFORM_QT "Qt5")
+endif ()
 include(GNUInstallDirs)
 set(BUILD_SHARED_LIBS ON) # otherwise the plugin is a static archive
 
