@@ -1,5 +1,7 @@
 #include "DualGraph.h"
 
+#include "Hash.h"
+
 #include <algorithm>
 #include <cstdint>
 
@@ -73,19 +75,10 @@ std::vector<char> open_edge_points(const Faces& F, int numPoints)
 {
   // Around each point, XOR a hash of the far end of each of its edges in each face: a neighbour
   // met an even number of times cancels. One word per point instead of a list of neighbours
-  // (the weld's cold cost is mostly first-touch memory). mix is a bijection with mix(0) = 0, so
+  // (the weld's cold cost is mostly first-touch memory). mix64 is a bijection with mix(0) = 0, so
   // one or two odd neighbours (a boundary point of a surface) never cancel; three or more would
   // need their 64-bit hashes to XOR to zero.
-  const auto hash = [](int q)
-  {
-    std::uint64_t h = static_cast<std::uint64_t>(q) + 1;
-    h ^= h >> 33;
-    h *= 0xff51afd7ed558ccdULL;
-    h ^= h >> 33;
-    h *= 0xc4ceb9fe1a85ec53ULL;
-    h ^= h >> 33;
-    return h;
-  };
+  const auto hash = [](int q) { return mix64(static_cast<std::uint64_t>(q) + 1); };
   std::vector<std::uint64_t> odd(static_cast<size_t>(numPoints), 0);
   std::vector<char> open(static_cast<size_t>(numPoints), 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)

@@ -1,5 +1,7 @@
 #include "IdenticalPoints.h"
 
+#include "Hash.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -17,21 +19,10 @@ std::uint64_t coordinate_bits(Scalar value)
   return bits;
 }
 
-/// The 64-bit finalizer of MurmurHash3: every input bit reaches every output bit.
-std::uint64_t mix(std::uint64_t h)
-{
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
-
 template<typename Scalar>
 std::uint64_t point_hash(const Scalar* x)
 {
-  return mix(coordinate_bits(x[0]) ^ mix(coordinate_bits(x[1]) ^ mix(coordinate_bits(x[2]))));
+  return mix64(coordinate_bits(x[0]) ^ mix64(coordinate_bits(x[1]) ^ mix64(coordinate_bits(x[2]))));
 }
 
 template<typename Scalar>
