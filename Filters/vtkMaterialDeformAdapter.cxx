@@ -310,10 +310,10 @@ void WeldPoints(vtkPolyData* input, bool merge, double tolerance, Triangulation&
   const vtkIdType n = input->GetNumberOfPoints();
   // Input the core rejects (a point id beyond the points, a non-finite or out-of-range
   // coordinate, all points in one place) is not welded, so the core's message names it.
-  const bool indexed =
+  const bool weldable =
     merge && n > 0 && (tris.faces.size() == 0 || (tris.faces.minCoeff() >= 0 && tris.faces.maxCoeff() < n));
-  vtkSmartPointer<vtkDataArray> coordinates = indexed ? RealCoordinates(input->GetPoints()) : nullptr;
-  const double diagonal = indexed ? FiniteDiagonal(coordinates) : 0.0;
+  vtkSmartPointer<vtkDataArray> coordinates = weldable ? RealCoordinates(input->GetPoints()) : nullptr;
+  const double diagonal = weldable ? FiniteDiagonal(coordinates) : 0.0;
   if (!(std::isfinite(diagonal) && diagonal > 0.0 && diagonal <= 1e50))
   {
     weld.vertexOfPoint.resize(static_cast<size_t>(n));
