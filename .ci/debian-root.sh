@@ -1,4 +1,4 @@
-# Sourced by .ci/debian13 and .ci/package: a Debian root made with debootstrap (minbase), reused
+# Sourced by .ci/quickstart-in-root and .ci/package: a Debian root made with debootstrap (minbase), reused
 # once complete, and its mounts. Run as root.
 #   root_make RELEASE DIR MIRROR  debootstrap into DIR unless DIR holds the completion marker (an
 #                                 incomplete DIR, an interrupted debootstrap, is made again)
