@@ -7,6 +7,7 @@ vtk_module_add_module(MaterialDeform::Filters
   CLASSES ${classes}
   SOURCES
     vtkMaterialDeformAdapter.cxx
+    vtkMaterialDeformAdapterWeld.cxx
     vtkMaterialDeformAnchors.cxx
     vtkMaterialDeformFreeComponents.cxx
     vtkMaterialDeformSolve.cxx

@@ -194,7 +194,7 @@ void ClearOutputs(vtkInformationVector* outputVector)
 vtkSmartPointer<vtkDoubleArray> CellArray(const char* name,
   int components,
   vtkIdType numCells,
-  const std::vector<vtkIdType>& cellOfTriangle,
+  const mdcore::LargeVector<vtkIdType>& cellOfTriangle,
   const Eigen::Ref<const Eigen::MatrixXd>& values)
 {
   auto a = vtkSmartPointer<vtkDoubleArray>::New();
@@ -671,7 +671,7 @@ vtkDoubleArray* vtkLearnStiffness::WriteOutput(Pass& pass)
 {
   const mdcore::LearnedStiffness& L = pass.learned;
   const vtkIdType numCells = pass.reference->GetNumberOfCells();
-  const std::vector<vtkIdType>& cellOf = this->Internal->tris.cellOfTriangle;
+  const mdcore::LargeVector<vtkIdType>& cellOf = this->Internal->tris.cellOfTriangle;
   pass.output->ShallowCopy(pass.reference);
   vtkCellData* cd = pass.output->GetCellData();
   cd->AddArray(CellArray("ShearStiffness", 1, numCells, cellOf, L.shear));

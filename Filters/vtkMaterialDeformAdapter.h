@@ -7,6 +7,7 @@
 #include "vtkType.h"
 
 #include "Attachment.h"
+#include "LargeBuffer.h"
 #include "MaterialDeformer.h"
 #include "Messages.h"
 
@@ -32,9 +33,9 @@ constexpr int BendingArrayIndex = 1;
 /// without coincident points (or merging off) gives vertex p = point p.
 struct Welding
 {
-  std::vector<int> vertexOfPoint;    ///< #points
-  std::vector<vtkIdType> firstPoint; ///< #vertices, ascending
-  bool identity = true;              ///< vertex p is point p
+  mdcore::LargeVector<int> vertexOfPoint; ///< #points
+  std::vector<vtkIdType> firstPoint;      ///< #vertices, ascending
+  bool identity = true;                   ///< vertex p is point p
 
   int NumberOfVertices() const { return static_cast<int>(this->firstPoint.size()); }
 };
@@ -44,7 +45,7 @@ struct Welding
 struct Triangulation
 {
   mdcore::Faces faces; ///< #triangles by 3 vertex ids
-  std::vector<vtkIdType> cellOfTriangle;
+  mdcore::LargeVector<vtkIdType> cellOfTriangle;
   vtkIdType numTriangulated = 0; // non-triangle cells that were split
   vtkIdType firstTriangulated = -1;
   bool allTriangles = true;

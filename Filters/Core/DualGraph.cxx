@@ -1,6 +1,7 @@
 #include "DualGraph.h"
 
 #include "Hash.h"
+#include "LargeBuffer.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -79,7 +80,7 @@ std::vector<char> open_edge_points(const Faces& F, int numPoints)
   // one or two odd neighbours (a boundary point of a surface) never cancel; three or more would
   // need their 64-bit hashes to XOR to zero.
   const auto hash = [](int q) { return mix64(static_cast<std::uint64_t>(q) + 1); };
-  std::vector<std::uint64_t> odd(static_cast<size_t>(numPoints), 0);
+  LargeVector<std::uint64_t> odd(static_cast<size_t>(numPoints), 0);
   std::vector<char> open(static_cast<size_t>(numPoints), 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
   {

@@ -106,14 +106,14 @@ private:
   }
 
   const Scalar* Xyz;
-  std::vector<int> Slots;
+  LargeVector<int> Slots;
 };
 } // namespace
 
 template<typename Scalar>
 void group_identical_points(const Scalar* xyz,
   long long n,
-  std::vector<int>& groupOfPoint,
+  LargeVector<int>& groupOfPoint,
   std::vector<long long>& firstPoint)
 {
   groupOfPoint.resize(static_cast<std::size_t>(n));
@@ -145,6 +145,6 @@ void group_identical_points(const Scalar* xyz,
   }
 }
 
-template void group_identical_points<float>(const float*, long long, std::vector<int>&, std::vector<long long>&);
-template void group_identical_points<double>(const double*, long long, std::vector<int>&, std::vector<long long>&);
+template void group_identical_points<float>(const float*, long long, LargeVector<int>&, std::vector<long long>&);
+template void group_identical_points<double>(const double*, long long, LargeVector<int>&, std::vector<long long>&);
 } // namespace mdcore

@@ -2,6 +2,8 @@
 // (MergePoints), ahead of VTK's tolerance locator.
 #pragma once
 
+#include "LargeBuffer.h"
+
 #include <cstdint>
 #include <vector>
 
@@ -13,15 +15,16 @@ namespace mdcore
 /// first points; firstPoint (#groups, ascending) the lowest-numbered point of every group.
 /// One open-addressing hash insertion per point: several times faster than vtkMergePoints on
 /// triangle soups (the bench's "identical points" table), which is why it is hand-written.
+/// groupOfPoint is a LargeVector: on huge pages, its first touch is cheaper.
 template<typename Scalar>
 void group_identical_points(const Scalar* xyz,
   long long n,
-  std::vector<int>& groupOfPoint,
+  LargeVector<int>& groupOfPoint,
   std::vector<long long>& firstPoint);
 
-extern template void group_identical_points<float>(const float*, long long, std::vector<int>&, std::vector<long long>&);
+extern template void group_identical_points<float>(const float*, long long, LargeVector<int>&, std::vector<long long>&);
 extern template void group_identical_points<double>(const double*,
   long long,
-  std::vector<int>&,
+  LargeVector<int>&,
   std::vector<long long>&);
 } // namespace mdcore

@@ -184,14 +184,27 @@ bool make_bench_problem(const std::string& spec, mdcore::DeformProblem& problem,
 
 constexpr double MergeTolerance = 1e-6; // vtkMaterialDeform's default (x bounding-box diagonal)
 
+/// The three steps of weld_input, timed.
+struct WeldTimes
+{
+  double triangulateMs = 0.0, weldMs = 0.0, positionsMs = 0.0;
+};
+
 /// What the filter does with its input before building the problem: triangulates it, welds
 /// its points (MergePoints on, the default MergeTolerance) and takes the vertices' rest
 /// positions.
-mdcore::Points weld_input(vtkPolyData* input, vtkMaterialDeformDetail::Triangulation& tris)
+mdcore::Points weld_input(vtkPolyData* input, vtkMaterialDeformDetail::Triangulation& tris, WeldTimes& times)
 {
+  auto t = Clock::now();
   tris = vtkMaterialDeformDetail::Triangulate(input);
+  times.triangulateMs = ms_since(t);
+  t = Clock::now();
   vtkMaterialDeformDetail::WeldPoints(input, true, MergeTolerance, tris);
-  return vtkMaterialDeformDetail::VertexPositions(input->GetPoints(), tris.weld);
+  times.weldMs = ms_since(t);
+  t = Clock::now();
+  mdcore::Points rest = vtkMaterialDeformDetail::VertexPositions(input->GetPoints(), tris.weld);
+  times.positionsMs = ms_since(t);
+  return rest;
 }
 
 /// A mesh as a triangle soup: 3 fresh points per face (point 3 f + c is corner c of face f),
@@ -238,6 +251,7 @@ struct Soup
   long long collapsed = 0;  ///< triangles WeldPoints dropped
   long long mismatches = 0; ///< soup points not welded into exactly the vertex of their torus vertex
   double mergeMs = 0.0;     ///< Triangulate + WeldPoints + VertexPositions, cold
+  WeldTimes times;          ///< the same, step by step
 };
 
 /// The benchmark problem of "torus-soup:NV": the torus of "torus:NV" exploded into a soup and
@@ -253,7 +267,7 @@ bool make_soup_problem(const std::string& spec, Soup& soup, mdcore::DeformProble
   }
   vtkMaterialDeformDetail::Triangulation tris;
   const auto t = Clock::now();
-  mdcore::Points rest = weld_input(soup.input, tris);
+  mdcore::Points rest = weld_input(soup.input, tris, soup.times);
   soup.mergeMs = ms_since(t);
   const vtkMaterialDeformDetail::Welding& weld = tris.weld;
   soup.collapsed = tris.numCollapsed;
@@ -307,7 +321,7 @@ int run_identical_case(const std::string& spec, const std::string& method)
   }
   else
   {
-    std::vector<int> groupOfPoint;
+    mdcore::LargeVector<int> groupOfPoint;
     std::vector<long long> firstPoint;
     const double* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
     mdcore::group_identical_points(xyz, n, groupOfPoint, firstPoint);
@@ -451,8 +465,9 @@ int run_case(const std::string& spec, const std::string& backend, int updates, c
     if (isSoup)
     {
       vtkMaterialDeformDetail::Triangulation tris;
+      WeldTimes times;
       t = Clock::now();
-      weld_input(soup.input, tris);
+      weld_input(soup.input, tris, times);
       weldMs = ms_since(t);
     }
     mdcore::DeformProblem again = deformer.problem();
@@ -514,6 +529,9 @@ int run_case(const std::string& spec, const std::string& backend, int updates, c
   if (isSoup)
   {
     std::cout << "merge_ms=" << soup.mergeMs << "\n"
+              << "triangulate_ms=" << soup.times.triangulateMs << "\n"
+              << "weld_ms=" << soup.times.weldMs << "\n"
+              << "positions_ms=" << soup.times.positionsMs << "\n"
               << "soup_points=" << soup.input->GetNumberOfPoints() << "\n"
               << "torus_vertices=" << soup.torusVertices << "\n"
               << "collapsed=" << soup.collapsed << "\n"

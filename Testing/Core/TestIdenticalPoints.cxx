@@ -59,11 +59,12 @@ std::vector<Scalar> random_points(long long n, int positions, unsigned seed)
 template<typename Scalar>
 void expect_reference(const std::vector<Scalar>& xyz)
 {
-  std::vector<int> group, expectedGroup;
+  LargeVector<int> group;
+  std::vector<int> expectedGroup;
   std::vector<long long> first, expectedFirst;
   group_identical_points(xyz.data(), static_cast<long long>(xyz.size() / 3), group, first);
   reference_groups(xyz, expectedGroup, expectedFirst);
-  EXPECT_EQ(group, expectedGroup);
+  EXPECT_EQ(std::vector<int>(group.begin(), group.end()), expectedGroup);
   EXPECT_EQ(first, expectedFirst);
 }
 } // namespace
@@ -82,7 +83,7 @@ TEST(IdenticalPoints, AllDistinctPointsGrowTheTable)
   {
     xyz.insert(xyz.end(), { 0.25 * p, -1.0 * p, 3.0 });
   }
-  std::vector<int> group;
+  LargeVector<int> group;
   std::vector<long long> first;
   group_identical_points(xyz.data(), 50000, group, first);
   ASSERT_EQ(first.size(), 50000u);
@@ -110,23 +111,23 @@ TEST(IdenticalPoints, SignedZerosAreOnePointAndNearbyPointsAreNot)
     /**/ 0.0,
     0.0,
     1.0 };
-  std::vector<int> group;
+  LargeVector<int> group;
   std::vector<long long> first;
   group_identical_points(xyz.data(), 5, group, first);
   // 1 + 2.3e-16 rounds to 1 + 2^-52 (the next double), which is point 3's value.
-  EXPECT_EQ(group, (std::vector<int>{ 0, 0, 1, 1, 0 }));
+  EXPECT_EQ(std::vector<int>(group.begin(), group.end()), (std::vector<int>{ 0, 0, 1, 1, 0 }));
   EXPECT_EQ(first, (std::vector<long long>{ 0, 2 }));
 }
 
 TEST(IdenticalPoints, EmptyAndSinglePoint)
 {
-  std::vector<int> group = { 7 };
+  LargeVector<int> group = { 7 };
   std::vector<long long> first = { 7 };
   group_identical_points<double>(nullptr, 0, group, first);
   EXPECT_TRUE(group.empty());
   EXPECT_TRUE(first.empty());
   const double one[3] = { 1, 2, 3 };
   group_identical_points(one, 1, group, first);
-  EXPECT_EQ(group, (std::vector<int>{ 0 }));
+  EXPECT_EQ(std::vector<int>(group.begin(), group.end()), (std::vector<int>{ 0 }));
   EXPECT_EQ(first, (std::vector<long long>{ 0 }));
 }
