@@ -138,7 +138,8 @@ paraview_plugin_build(
   INSTALL_HEADERS OFF
   TARGET_COMPONENT paraview_plugins
   # <plugins>/MaterialDeformation.plugins.xml: lists the plugin for ParaView's plugin manager
-  # (read through bin/paraview.conf, see Plugin/CMakeLists.txt).
+  # (read through bin/paraview.conf on Debian 12; Debian 13 lists the plugin through a link in
+  # share/paraview/plugins instead, see Plugin/CMakeLists.txt).
   PLUGINS_FILE_NAME "MaterialDeformation.plugins.xml")
 
 # Python wrapping of the filters module: `from materialdeformation import vtkMaterialDeform`

@@ -2,10 +2,13 @@
 and no environment variable. Argument: pvpython, pvbatch or python3; none in the `paraview` GUI
 (--script). Prints PACKAGE-CHECKS-OK <mode> on success, exits non-zero (or prints
 PACKAGE-CHECKS-FAILED in the GUI) otherwise."""
+import glob
 import sys
 
 MODE = sys.argv[1] if len(sys.argv) > 1 and sys.argv[1] in ("pvpython", "pvbatch", "python3") else "gui"
-PLUGIN_DIR = "/usr/lib/x86_64-linux-gnu/paraview-5.11/plugins/MaterialDeformation"
+# The package's plugin directory: paraview-5.11 on Debian 12, paraview-5.13 on Debian 13.
+PLUGIN_DIRS = glob.glob("/usr/lib/x86_64-linux-gnu/paraview-*/plugins/MaterialDeformation")
+PLUGIN_DIR = PLUGIN_DIRS[0] if len(PLUGIN_DIRS) == 1 else f"(one plugin directory expected, found {PLUGIN_DIRS})"
 failures = []
 
 
@@ -77,6 +80,7 @@ def plugin_manager():
 
 
 try:
+    check(len(PLUGIN_DIRS) == 1, f"the plugin directory is {PLUGIN_DIR}")
     if MODE in ("pvpython", "pvbatch", "gui"):
         plugin_manager()
     wrapped_pipeline()

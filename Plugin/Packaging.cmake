@@ -2,10 +2,14 @@
 # build tree; .ci/package builds it and checks it in a fresh Debian root).
 #
 # Contents: the install components `paraview_plugins` (plugin, filters library, plugins XML,
-# bin/paraview.conf) and `python` (the `materialdeformation` package). Everything else
-# (the test-only GUI plugin is not installed at all) stays out.
+# and what makes ParaView's plugin manager list it, see Plugin/CMakeLists.txt: on Debian 12
+# bin/paraview.conf, on Debian 13 the link share/paraview/plugins/MaterialDeformation) and
+# `python` (the `materialdeformation` package). Everything else (the test-only GUI plugin is
+# not installed at all) stays out.
 # Depends: the ParaView it was built against, to the minor version (plugins are not
-# ABI-compatible across ParaView releases), plus what dpkg-shlibdeps finds (CHOLMOD, libstdc++...).
+# ABI-compatible across ParaView releases), from the version find_package(ParaView) found
+# (Debian 12: >= 5.11, << 5.12; Debian 13: >= 5.13, << 5.14), plus what dpkg-shlibdeps finds
+# (CHOLMOD, libstdc++...).
 set(CPACK_PACKAGE_NAME "paraview-materialdeformation")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_VENDOR "MaterialDeformation developers")
