@@ -16,6 +16,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSelection.h"
 #include "vtkSelectionNode.h"
 
@@ -25,6 +26,7 @@
 
 #include "DragSolver.h"
 #include "MaterialDeformer.h"
+#include "Parallel.h"
 #include "Stiffness.h"
 #include "Transforms.h"
 #include "UnionFind.h"
@@ -188,6 +190,9 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
   vtkSelection* selection = vtkSelection::GetData(inputVector[1], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   Internals& I = *this->Internal;
+  // The core's loops use as many threads as ParaView's SMP tools are configured for
+  // (MDCORE_NUM_THREADS overrides it).
+  mdcore::set_thread_count(vtkSMPTools::GetEstimatedNumberOfThreads());
   this->WarningsThisExecution = 0;
   this->AnchorCentroids->SetNumberOfTuples(0); // filled by Deform once the anchors are known
   if (!input || !output)

@@ -1,5 +1,6 @@
 #include "BlendWeights.h"
 #include "Messages.h"
+#include "Parallel.h"
 #include "UnionFind.h"
 
 #include "SparseAssembly.h"
@@ -225,6 +226,22 @@ Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix&
   rhs += x;
   return rhs;
 }
+
+/// refined_solve with the columns of rhs cut into fixed chunks (Parallel.h), each chunk its own
+/// back-substitutions on the shared factor: every column's arithmetic is that of the whole
+/// solve, so the chunking does not change it.
+Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
+{
+  if (chunk_count(rhs.cols(), 1) <= 1)
+  {
+    return refined_solve(solver, L, std::move(rhs));
+  }
+  parallel_chunks(rhs.cols(),
+    1,
+    [&](int, Eigen::Index first, Eigen::Index last)
+    { rhs.middleCols(first, last - first) = refined_solve(solver, L, rhs.middleCols(first, last - first)); });
+  return rhs;
+}
 } // namespace
 
 Report blend_weights(int numFaces,
@@ -302,7 +319,7 @@ Report blend_weights(int numFaces,
       report.aborted = true;
       return report.fail("aborted");
     }
-    const Eigen::MatrixXd x = refined_solve(solver, L, std::move(rhs));
+    const Eigen::MatrixXd x = refined_solve_columns(solver, L, std::move(rhs));
     Weights& Wc = fieldW[static_cast<size_t>(c)];
     for (int f = 0; f < numFaces; ++f)
     {

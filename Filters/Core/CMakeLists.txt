@@ -13,6 +13,7 @@ add_library(MaterialDeformCore STATIC
   NestedDissection.cxx
   Ordering.cxx
   Paint.cxx
+  Parallel.cxx
   PositionSystem.cxx
   PrincipalAxes.cxx
   ProblemValidation.cxx
@@ -27,6 +28,19 @@ set_target_properties(MaterialDeformCore PROPERTIES POSITION_INDEPENDENT_CODE ON
 target_compile_features(MaterialDeformCore PUBLIC cxx_std_17)
 target_include_directories(MaterialDeformCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(MaterialDeformCore PUBLIC Eigen3::Eigen)
+# Threads (Parallel.h): TBB when found (a dependency of ParaView on Debian 12 and 13), else every
+# loop runs serially on the calling thread.
+option(MATERIALDEFORM_USE_TBB "Run the core's loops on several threads with TBB (serial without)" ON)
+if (MATERIALDEFORM_USE_TBB)
+  find_package(TBB CONFIG QUIET)
+endif ()
+if (MATERIALDEFORM_USE_TBB AND TBB_FOUND)
+  target_link_libraries(MaterialDeformCore PRIVATE TBB::tbb)
+  set_source_files_properties(Parallel.cxx PROPERTIES COMPILE_DEFINITIONS MDCORE_HAVE_TBB)
+  message(STATUS "MaterialDeformCore: threads by TBB ${TBB_VERSION}")
+else ()
+  message(STATUS "MaterialDeformCore: no TBB, the core runs on one thread")
+endif ()
 # The dense kernels (factorization, right-hand side) once more for AVX2 + FMA, chosen at run time
 # by CPU (KernelDispatch.cxx).
 include(CheckCXXCompilerFlag)

@@ -1,5 +1,6 @@
 #include "DragSolver.h"
 #include "DragSolverSteps.h"
+#include "Parallel.h"
 
 #include "LearnStiffness.h" // face_frame
 
@@ -320,6 +321,31 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   const auto keepCurrent = [&] { std::swap(this->Current, this->Best); }; // Best: the best deformation so far
 
   drag_steps::AngleRecord record([&](double angle) { return evaluate(axis, angle, nullptr); }, keepCurrent);
+  // The grid and brute-force samples are independent: with several threads, deform_batch solves
+  // thread_count() of them at a time, each into its own buffer (the same positions as one by
+  // one); the functional is evaluated after, in sample order.
+  const int threads = thread_count();
+  if (threads > 1)
+  {
+    record.set_batch(
+      threads,
+      [&](const std::vector<double>& angles, std::vector<double>& energies)
+      {
+        std::vector<std::vector<AnchorTransform>> sets(angles.size(), this->Work);
+        for (size_t i = 0; i < angles.size(); ++i)
+        {
+          sets[i][d].axis = axis;
+          sets[i][d].angleDegrees = angles[i] * (180.0 / M_PI);
+        }
+        deformer.deform_batch(sets, this->Batch, axes); // inputs validated above: cannot fail
+        evaluations += static_cast<int>(angles.size());
+        for (size_t i = 0; i < angles.size(); ++i)
+        {
+          energies[i] = weighted_energy(this->evaluate_terms(P, this->Batch[i], need, sqrtW, nullptr), w, need);
+        }
+      },
+      [&](int i) { std::swap(this->Batch[static_cast<size_t>(i)], this->Best); });
+  }
   drag_steps::angle_search(record, options);
   result.searchEvaluations = evaluations;
   Eigen::Vector3d rotation = record.best().angle * axis;

@@ -147,6 +147,7 @@ private:
   std::vector<Eigen::Vector3d> Normal; ///< per Face entry, unnormalised
   std::vector<AnchorTransform> Work;
   Points Current, Best;
+  std::vector<Points> Batch; ///< concurrently evaluated samples (see solve)
 };
 
 /// One-shot drag with a temporary DragSolver (no cache across calls).

@@ -326,26 +326,73 @@ AngleRecord::AngleRecord(AngleEnergy energy, std::function<void()> onBest)
 {
 }
 
-double AngleRecord::operator()(double angle)
+bool AngleRecord::offer(const AngleSample& s)
 {
-  const AngleSample s{ angle, this->Energy(angle) };
   if (this->Evaluations++ == 0 || better(s, this->Best))
   {
     this->Best = s;
-    if (this->OnBest)
-    {
-      this->OnBest();
-    }
+    return true;
+  }
+  return false;
+}
+
+double AngleRecord::operator()(double angle)
+{
+  const AngleSample s{ angle, this->Energy(angle) };
+  if (this->offer(s) && this->OnBest)
+  {
+    this->OnBest();
   }
   return s.energy;
 }
 
+void AngleRecord::set_batch(int batchSize,
+  std::function<void(const std::vector<double>&, std::vector<double>&)> batch,
+  std::function<void(int)> onBestOf)
+{
+  this->BatchSize = std::max(1, batchSize);
+  this->Batch = std::move(batch);
+  this->OnBestOf = std::move(onBestOf);
+}
+
+std::vector<double> AngleRecord::many(const std::vector<double>& angles)
+{
+  std::vector<double> energies(angles.size());
+  if (!this->Batch)
+  {
+    for (size_t i = 0; i < angles.size(); ++i)
+    {
+      energies[i] = (*this)(angles[i]);
+    }
+    return energies;
+  }
+  std::vector<double> group, groupEnergy;
+  for (size_t first = 0; first < angles.size(); first += static_cast<size_t>(this->BatchSize))
+  {
+    const size_t last = std::min(angles.size(), first + static_cast<size_t>(this->BatchSize));
+    group.assign(angles.begin() + first, angles.begin() + last);
+    groupEnergy.assign(group.size(), 0.0);
+    this->Batch(group, groupEnergy);
+    for (size_t j = 0; j < group.size(); ++j)
+    {
+      energies[first + j] = groupEnergy[j];
+      if (this->offer({ group[j], groupEnergy[j] }) && this->OnBestOf)
+      {
+        this->OnBestOf(static_cast<int>(j));
+      }
+    }
+  }
+  return energies;
+}
+
 void brute_force_search(AngleRecord& record, double lo, double hi, int samples)
 {
+  std::vector<double> angles(samples);
   for (int i = 0; i < samples; ++i)
   {
-    record(evenly_spaced(lo, hi, i, samples));
+    angles[i] = evenly_spaced(lo, hi, i, samples);
   }
+  record.many(angles);
 }
 
 int CoarseGrid::lower() const
@@ -362,11 +409,13 @@ CoarseGrid coarse_grid(AngleRecord& record, double lo, double hi, int samples)
 {
   CoarseGrid grid;
   grid.angle.resize(samples);
-  grid.energy.resize(samples);
   for (int i = 0; i < samples; ++i)
   {
     grid.angle[i] = evenly_spaced(lo, hi, i, samples);
-    grid.energy[i] = record(grid.angle[i]);
+  }
+  grid.energy = record.many(grid.angle);
+  for (int i = 0; i < samples; ++i)
+  {
     if (better({ grid.angle[i], grid.energy[i] }, { grid.angle[grid.best], grid.energy[grid.best] }))
     {
       grid.best = i;
@@ -383,7 +432,8 @@ void bisection_search(AngleRecord& record, const CoarseGrid& grid, double tolera
   for (int it = 0; it < 200 && b - a > tolerance; ++it)
   {
     const double mid = 0.5 * (a + b);
-    const double f0 = record(mid), f1 = record(mid + h);
+    const std::vector<double> f = record.many({ mid, mid + h }); // independent: one batch
+    const double f0 = f[0], f1 = f[1];
     (f1 > f0 ? b : a) = mid + 0.5 * h;
   }
 }

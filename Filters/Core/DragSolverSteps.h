@@ -54,13 +54,27 @@ public:
   explicit AngleRecord(AngleEnergy energy, std::function<void()> onBest = {});
   /// The energy at angle, recorded.
   double operator()(double angle);
+  /// Evaluates angles with batch(angles, energies) instead of one by one, at most batchSize at a
+  /// time (e.g. concurrently); onBestOf(i) replaces onBest for sample i of the last batch.
+  void set_batch(int batchSize,
+    std::function<void(const std::vector<double>&, std::vector<double>&)> batch,
+    std::function<void(int)> onBestOf);
+  /// The energies of angles, recorded in their order (the same record as calling operator()
+  /// for each in turn).
+  std::vector<double> many(const std::vector<double>& angles);
   /// The best sample; angle 0 at infinite energy before any evaluation.
   const AngleSample& best() const { return this->Best; }
   int evaluations() const { return this->Evaluations; }
 
 private:
+  /// Records an evaluated sample; true if it became the best.
+  bool offer(const AngleSample& s);
+
   AngleEnergy Energy;
   std::function<void()> OnBest;
+  int BatchSize = 0;
+  std::function<void(const std::vector<double>&, std::vector<double>&)> Batch;
+  std::function<void(int)> OnBestOf;
   AngleSample Best;
   int Evaluations = 0;
 };

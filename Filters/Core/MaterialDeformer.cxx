@@ -1,5 +1,6 @@
 #include "MaterialDeformer.h"
 #include "Messages.h"
+#include "Parallel.h"
 #include "ProblemValidation.h"
 
 #include "RhsKernels.h"
@@ -85,11 +86,8 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     weightsFraction = fraction;
     return !abortRequested.load();
   };
-#ifdef MDCORE_SERIAL // the fuzz build: one thread, so a run's coverage (and result) is reproducible
-  const bool concurrent = false;
-#else
-  const bool concurrent = std::thread::hardware_concurrency() > 1;
-#endif
+  // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
+  const bool concurrent = thread_count() > 1;
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]() { return this->prepare_weights(weightsStep, weightCounts); });
   const Report positions = this->prepare_positions(positionsStep);
@@ -185,39 +183,47 @@ void MaterialDeformer::blend(const std::vector<LogTransform>& anchorLog,
   const int m = static_cast<int>(P.faces.rows());
   const int k = P.numAnchors;
   faceLog.resize(m);
-  for (int f = 0; f < m; ++f)
-  {
-    const int a = P.anchorOfFace[f];
-    if (a >= 0)
+  // Per face: each face is written by one chunk.
+  parallel_for(0,
+    m,
+    4096,
+    [&](Eigen::Index first, Eigen::Index last)
     {
-      faceLog[f] = anchorLog[a];
-      continue;
-    }
-    const double* w = this->W.data() + static_cast<Eigen::Index>(f) * k;
-    LogTransform l;
-    for (int b = 0; b < k; ++b)
-    {
-      l.logScale += w[b] * anchorLog[b].logScale;
-      if (this->AxisW.empty())
+      for (Eigen::Index f = first; f < last; ++f)
       {
-        l.rotationVector += w[b] * anchorLog[b].rotationVector;
-        continue;
+        const int a = P.anchorOfFace[f];
+        if (a >= 0)
+        {
+          faceLog[f] = anchorLog[a];
+          continue;
+        }
+        const double* w = this->W.data() + static_cast<Eigen::Index>(f) * k;
+        LogTransform l;
+        for (int b = 0; b < k; ++b)
+        {
+          l.logScale += w[b] * anchorLog[b].logScale;
+          if (this->AxisW.empty())
+          {
+            l.rotationVector += w[b] * anchorLog[b].rotationVector;
+            continue;
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            // Component of the anchor's rotation vector along axis c, blended with that axis' weights.
+            l.rotationVector +=
+              this->AxisW[c](f, b) * axes.row(c).dot(anchorLog[b].rotationVector) * axes.row(c).transpose();
+          }
+        }
+        faceLog[f] = l;
       }
-      for (int c = 0; c < 3; ++c)
-      {
-        // Component of the anchor's rotation vector along axis c, blended with that axis' weights.
-        l.rotationVector +=
-          this->AxisW[c](f, b) * axes.row(c).dot(anchorLog[b].rotationVector) * axes.row(c).transpose();
-      }
-    }
-    faceLog[f] = l;
-  }
+    });
 }
 
 void MaterialDeformer::solve_positions(const std::vector<LogTransform>& faceLog,
   const std::vector<AnchorTransform>& transforms,
   Points& out)
 {
+  ++this->Stats.solves;
   this->solve_positions_with(
     [&](const int* faces, int count, double* rx, double* ry, double* rz, double* logScale)
     {
@@ -231,13 +237,15 @@ void MaterialDeformer::solve_positions(const std::vector<LogTransform>& faceLog,
       }
     },
     transforms,
-    out);
+    out,
+    this->Scratch);
 }
 
 template<typename LogOfFace>
 void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   const std::vector<AnchorTransform>& transforms,
-  Points& out)
+  Points& out,
+  SolveScratch& scratch) const
 {
   const DeformProblem& P = this->Problem;
   out = P.rest;
@@ -262,29 +270,61 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   if (this->FreePoint.empty())
   {
     carry_points(P.rest, P.faces, this->Carried, out);
-    ++this->Stats.solves;
     return;
   }
   // Right-hand side: sum over faces of psi B_i T_i^T, rows scattered to the face's points.
   // T_i g = s_i (g + a r x g + b r x (r x g)) (Rodrigues on the two gradient rows; the same
   // as exp_transform(faceLog[f]) * g up to rounding, without forming the matrix).
-  this->Rhs.setZero();
-  double* rhs = this->Rhs.data();
-  // A chunk of faces at a time: their log transforms gathered (or blended), then the kernel
-  // (whose trigonometry and arithmetic vectorize) adds them to the right-hand side.
+  const Eigen::Index numFree = static_cast<Eigen::Index>(this->FreePoint.size());
+  scratch.rhs.resize(numFree, 3);
+  // A block of faces at a time: their log transforms gathered (or blended), then the kernel
+  // (whose trigonometry and arithmetic vectorize) adds them to the right-hand side. The blocks
+  // are cut into fixed chunks (Parallel.h); chunk 0 adds into rhs, chunk c > 0 into its own
+  // partial right-hand side, summed into rhs in chunk order below (faces share points, so the
+  // chunks cannot add into one array). One chunk: the serial order.
   constexpr int Chunk = kernels::FaceChunk;
-  alignas(32) double rx[Chunk], ry[Chunk], rz[Chunk], logScale[Chunk];
   const kernels::RhsTable& K = kernels::rhs_kernels();
   const int numEnergy = static_cast<int>(this->EnergyFace.size());
-  for (int e0 = 0; e0 < numEnergy; e0 += Chunk)
+  const int numBlocks = (numEnergy + Chunk - 1) / Chunk;
+  const int numChunks = chunk_count(numBlocks, 32);
+  scratch.partial.resize(static_cast<size_t>(numChunks - 1));
+  parallel_chunks(numBlocks,
+    32,
+    [&](int c, Eigen::Index firstBlock, Eigen::Index lastBlock)
+    {
+      Points& target = c == 0 ? scratch.rhs : scratch.partial[static_cast<size_t>(c - 1)];
+      target.setZero(numFree, 3);
+      double* rhs = target.data();
+      alignas(32) double rx[Chunk], ry[Chunk], rz[Chunk], logScale[Chunk];
+      for (int e0 = static_cast<int>(firstBlock) * Chunk; e0 < std::min<Eigen::Index>(lastBlock * Chunk, numEnergy);
+           e0 += Chunk)
+      {
+        const int count = std::min(Chunk, numEnergy - e0);
+        logOf(this->EnergyFace.data() + e0, count, rx, ry, rz, logScale);
+        const double* g = this->Gradient.data() + e0;
+        const double* planes[6] = {
+          g, g + numEnergy, g + 2 * numEnergy, g + 3 * numEnergy, g + 4 * numEnergy, g + 5 * numEnergy
+        };
+        K.face_rhs(count, rx, ry, rz, logScale, planes, this->EnergyUnknown.data() + 3 * e0, rhs);
+      }
+    });
+  double* rhs = scratch.rhs.data();
+  if (numChunks > 1)
   {
-    const int count = std::min(Chunk, numEnergy - e0);
-    logOf(this->EnergyFace.data() + e0, count, rx, ry, rz, logScale);
-    const double* g = this->Gradient.data() + e0;
-    const double* planes[6] = {
-      g, g + numEnergy, g + 2 * numEnergy, g + 3 * numEnergy, g + 4 * numEnergy, g + 5 * numEnergy
-    };
-    K.face_rhs(count, rx, ry, rz, logScale, planes, this->EnergyUnknown.data() + 3 * e0, rhs);
+    parallel_for(0,
+      3 * numFree,
+      1 << 15,
+      [&](Eigen::Index first, Eigen::Index last)
+      {
+        for (const Points& partial : scratch.partial)
+        {
+          const double* add = partial.data();
+          for (Eigen::Index i = first; i < last; ++i)
+          {
+            rhs[i] += add[i];
+          }
+        }
+      });
   }
   // Minus the fixed points' columns of the normal matrix times their positions.
   for (Eigen::Index j = 0; j < this->LFixed.outerSize(); ++j)
@@ -298,10 +338,10 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
       row[2] -= it.value() * x[2];
     }
   }
-  this->Solver.solve3(this->Rhs);
+  this->Solver.solve3(scratch.rhs);
   for (size_t i = 0; i < this->FreePoint.size(); ++i)
   {
-    out.row(this->FreePoint[i]) = this->Rhs.row(i);
+    out.row(this->FreePoint[i]) = scratch.rhs.row(i);
   }
   // Gauge: the component's lowest-numbered anchor keeps its rest centroid.
   for (const Gauge& g : this->Gauges)
@@ -319,12 +359,10 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
     }
   }
   carry_points(P.rest, P.faces, this->Carried, out);
-  ++this->Stats.solves;
 }
 
-Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
-  Points& out,
-  const Eigen::Matrix3d& axes)
+Report MaterialDeformer::anchor_logs(const std::vector<AnchorTransform>& transforms,
+  std::vector<LogTransform>& anchorLog) const
 {
   Report report;
   if (!this->IsPrepared)
@@ -336,7 +374,7 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
   {
     return report.fail(cat("internal error: ", transforms.size(), " transforms for ", k, " anchors"));
   }
-  std::vector<LogTransform> anchorLog(k);
+  anchorLog.resize(k);
   for (int a = 0; a < k; ++a)
   {
     const std::string why = validate_transform(transforms[a]);
@@ -346,6 +384,65 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
     }
     anchorLog[a] = log_transform(transforms[a]);
   }
+  return report;
+}
+
+Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
+  Points& out,
+  const Eigen::Matrix3d& axes)
+{
+  std::vector<LogTransform> anchorLog;
+  const Report report = this->anchor_logs(transforms, anchorLog);
+  if (!report.ok)
+  {
+    return report;
+  }
+  this->deform_with(anchorLog, transforms, out, axes, this->Scratch);
+  ++this->Stats.solves;
+  return this->check_finite(out);
+}
+
+Report MaterialDeformer::deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
+  std::vector<Points>& out,
+  const Eigen::Matrix3d& axes)
+{
+  const int count = static_cast<int>(transforms.size());
+  std::vector<std::vector<LogTransform>> anchorLog(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i)
+  {
+    const Report report = this->anchor_logs(transforms[i], anchorLog[i]);
+    if (!report.ok)
+    {
+      return report;
+    }
+  }
+  out.resize(static_cast<size_t>(count));
+  if (this->BatchScratch.size() < static_cast<size_t>(count))
+  {
+    this->BatchScratch.resize(static_cast<size_t>(count));
+  }
+  // Each solve reads the shared factorization and writes only out[i] and its own scratch.
+  parallel_tasks(
+    count, [&](int i) { this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]); });
+  this->Stats.solves += count;
+  for (int i = 0; i < count; ++i)
+  {
+    const Report report = this->check_finite(out[i]);
+    if (!report.ok)
+    {
+      return report;
+    }
+  }
+  return Report();
+}
+
+void MaterialDeformer::deform_with(const std::vector<LogTransform>& anchorLog,
+  const std::vector<AnchorTransform>& transforms,
+  Points& out,
+  const Eigen::Matrix3d& axes,
+  SolveScratch& scratch) const
+{
+  const int k = this->Problem.numAnchors;
   // blend() fused into the right-hand side's loop (no per-face array), from the energy faces'
   // weights. An anchor face's weights are exactly one-hot, so the weighted sum gives exactly
   // its anchor's transform.
@@ -393,7 +490,13 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
       }
     },
     transforms,
-    out);
+    out,
+    scratch);
+}
+
+Report MaterialDeformer::check_finite(const Points& out) const
+{
+  Report report;
   // Valid (finite) transforms can still overflow: a huge translation or scale of a pinned anchor
   // makes the right-hand side inf and the solve NaN, and a carried point's face similarity
   // multiplies deformed edges. Every point deform() wrote must be finite.

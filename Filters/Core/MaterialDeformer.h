@@ -77,6 +77,14 @@ public:
     Points& out,
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
 
+  /// deform() for several sets of transforms (transforms[i] gives out[i]), concurrently on
+  /// thread_count() threads (Parallel.h), each with its own scratch: out[i] is what deform()
+  /// would give. statistics().solves grows by the count of solves. Returns the first failure
+  /// in index order (invalid transforms: nothing is solved).
+  Report deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
+    std::vector<Points>& out,
+    const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
+
   /// Like deform, from already blended per-face transforms (#F log transforms) and explicit
   /// targets for the pinned anchors' transforms; the core of deform() and of drag solves.
   void solve_positions(const std::vector<LogTransform>& faceLog,
@@ -146,8 +154,29 @@ private:
   bool factor_position_system(const std::function<bool(double)>& step, Report& report);
   /// solve_positions with logOf(faces, count, rx, ry, rz, logScale): the log transforms of
   /// faces[0, count) (rotation vector components and log scale).
+  /// Buffers of one solve: the right-hand side (then the solution) in unknown order, and the
+  /// partial right-hand sides of the face chunks after the first (each chunk adds its faces into
+  /// its own, then they are summed in chunk order: the same bits on every run).
+  struct SolveScratch
+  {
+    Points rhs;
+    std::vector<Points> partial;
+  };
   template<typename LogOfFace>
-  void solve_positions_with(const LogOfFace& logOf, const std::vector<AnchorTransform>& transforms, Points& out);
+  void solve_positions_with(const LogOfFace& logOf,
+    const std::vector<AnchorTransform>& transforms,
+    Points& out,
+    SolveScratch& scratch) const;
+  /// The anchors' log transforms of validated transforms; fails naming the first invalid one.
+  Report anchor_logs(const std::vector<AnchorTransform>& transforms, std::vector<LogTransform>& anchorLog) const;
+  /// deform() after validation, into out with scratch (no statistics).
+  void deform_with(const std::vector<LogTransform>& anchorLog,
+    const std::vector<AnchorTransform>& transforms,
+    Points& out,
+    const Eigen::Matrix3d& axes,
+    SolveScratch& scratch) const;
+  /// Fails naming the first point deform() wrote that is not finite.
+  Report check_finite(const Points& out) const;
 
   DeformProblem Problem;
   bool IsPrepared = false;
@@ -188,6 +217,7 @@ private:
   std::vector<Gauge> Gauges;
   std::vector<Attachment> Carried; ///< free points on degenerate faces only, each with its face
   SparseSPDSolver Solver;
-  Points Rhs;
+  SolveScratch Scratch;                   ///< deform() and solve_positions()
+  std::vector<SolveScratch> BatchScratch; ///< deform_batch(), one per concurrent solve
 };
 } // namespace mdcore

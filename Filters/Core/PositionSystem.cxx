@@ -508,7 +508,7 @@ bool MaterialDeformer::factor_position_system(const std::function<bool(double)>&
     }
   }
   this->Solver = SparseSPDSolver();
-  this->Rhs.resize(numFree, 3);
+  this->Scratch.rhs.resize(numFree, 3);
   if (numFree == 0)
   {
     return true;

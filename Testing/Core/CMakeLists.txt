@@ -12,6 +12,7 @@ add_executable(CoreTests
   TestPaintDistance.cxx
   TestPaintGirth.cxx
   TestPaintStiffness.cxx
+  TestParallel.cxx
   TestReference.cxx
   TestSparseSPDSolver.cxx
   TestStiffness.cxx

@@ -1,0 +1,239 @@
+// The threading layer (Parallel.h) and what it promises the deformer: for a given thread count
+// the same bits on every run, and across thread counts agreement to 1e-12 relative (prepare,
+// the blend weights, an update, a drag of each search).
+#include "DragSolver.h"
+#include "Parallel.h"
+#include "TestHelpers.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+using namespace mdtest;
+
+namespace
+{
+/// Sets the core's thread count for one test (MDCORE_NUM_THREADS would override it, so it is
+/// unset), and back to the default at the end.
+class ThreadCount
+{
+public:
+  explicit ThreadCount(int n)
+  {
+    unsetenv("MDCORE_NUM_THREADS");
+    mdcore::set_thread_count(n);
+  }
+  ~ThreadCount() { mdcore::set_thread_count(0); }
+};
+
+/// max |a - b| / max |a| (0 for equal arrays, also when both are zero).
+template<typename A, typename B>
+double relative_difference(const A& a, const B& b)
+{
+  const double scale = a.cwiseAbs().maxCoeff();
+  const double diff = (a - b).cwiseAbs().maxCoeff();
+  return diff == 0.0 ? 0.0 : diff / scale;
+}
+
+template<typename A>
+bool same_bits(const A& a, const A& b)
+{
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+/// A torus large enough that every parallel loop of prepare and deform is cut into several
+/// chunks at 2 and 3 threads (more than 3 * 32 blocks of 256 energy faces), with four anchors:
+/// two pinned rings (0, 1) and two free rings (2, 3), so the weight solve has four columns.
+struct TorusProblem
+{
+  TriangleMesh mesh = make_torus(3.0, 1.0, 240, 64);
+  DeformProblem problem()
+  {
+    const auto ring = [](double angle)
+    {
+      return [angle](const Eigen::RowVector3d& p)
+      {
+        const double a = std::atan2(p.y(), p.x());
+        return std::abs(std::remainder(a - angle, 2.0 * M_PI)) < 0.08;
+      };
+    };
+    const Eigen::VectorXi anchor =
+      anchors_where(this->mesh, { ring(0.0), ring(M_PI), ring(M_PI / 2), ring(-M_PI / 2) });
+    std::mt19937 rng(7);
+    const Eigen::VectorXd psi = random_vector(rng, this->mesh.F.rows(), 0.1, 1.0);
+    DeformProblem P = make_problem(this->mesh, anchor, 4, { 1, 1, 0, 0 }, psi);
+    P.bending = random_vector(rng, static_cast<Eigen::Index>(P.duals.size()), 0.05, 1.0);
+    return P;
+  }
+  std::vector<AnchorTransform> transforms()
+  {
+    std::vector<AnchorTransform> t(4);
+    t[1].axis = Eigen::Vector3d(0, 1, 0);
+    t[1].angleDegrees = 40.0;
+    t[1].translation = Eigen::Vector3d(0.3, 0.2, 1.0);
+    t[2].axis = Eigen::Vector3d(1, 0, 0);
+    t[2].angleDegrees = -25.0;
+    t[2].scale = 1.2;
+    t[3].scale = 0.9;
+    return t;
+  }
+};
+
+/// What one thread count gives: the weights, an update and the position factor's solve.
+struct Outcome
+{
+  Weights W;
+  Points positions;
+  Points solved;
+};
+
+Outcome run_at(int threads, TorusProblem& torus)
+{
+  ThreadCount count(threads);
+  MaterialDeformer deformer;
+  const Report r = deformer.prepare(torus.problem());
+  EXPECT_TRUE(r.ok) << r.error;
+  Outcome o;
+  o.W = deformer.weights();
+  EXPECT_TRUE(deformer.deform(torus.transforms(), o.positions).ok);
+  o.solved = Points::Ones(deformer.positionSolver().size(), 3);
+  deformer.positionSolver().solve3(o.solved);
+  return o;
+}
+} // namespace
+
+TEST(Parallel, ChunksCoverTheRangeOnceInFixedPieces)
+{
+  ThreadCount count(3);
+  if (!threading_available())
+  {
+    EXPECT_EQ(thread_count(), 1);
+  }
+  const int threads = thread_count();
+  EXPECT_EQ(chunk_count(10, 4), std::min(threads, 2));
+  EXPECT_EQ(chunk_count(1000, 1), threads);
+  EXPECT_EQ(chunk_count(0, 1), 1);
+  std::vector<std::atomic<int>> visits(1000);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pieces(static_cast<size_t>(threads));
+  const int chunks = parallel_chunks(1000,
+    10,
+    [&](int c, Eigen::Index b, Eigen::Index e)
+    {
+      pieces[static_cast<size_t>(c)] = { b, e };
+      for (Eigen::Index i = b; i < e; ++i)
+      {
+        ++visits[static_cast<size_t>(i)];
+      }
+    });
+  ASSERT_EQ(chunks, threads);
+  for (int c = 0; c < chunks; ++c)
+  {
+    EXPECT_EQ(pieces[c].first, 1000 * c / chunks);
+    EXPECT_EQ(pieces[c].second, 1000 * (c + 1) / chunks);
+  }
+  for (const auto& v : visits)
+  {
+    EXPECT_EQ(v.load(), 1);
+  }
+  std::atomic<int> tasks{ 0 };
+  parallel_tasks(7, [&](int) { ++tasks; });
+  EXPECT_EQ(tasks.load(), 7);
+}
+
+TEST(Parallel, EnvironmentOverridesTheThreadCount)
+{
+  ThreadCount count(1);
+  setenv("MDCORE_NUM_THREADS", "3", 1);
+  const int fromEnvironment = thread_count();
+  setenv("MDCORE_NUM_THREADS", "zero", 1);
+  const int fromInvalid = thread_count();
+  unsetenv("MDCORE_NUM_THREADS");
+  EXPECT_EQ(fromEnvironment, threading_available() ? 3 : 1);
+  EXPECT_EQ(fromInvalid, 1);
+}
+
+TEST(Parallel, PrepareAndUpdateAreBitwiseRepeatableAndAgreeAcrossThreadCounts)
+{
+  TorusProblem torus;
+  const Outcome one = run_at(1, torus);
+  for (int threads : { 1, 2, 3 })
+  {
+    const Outcome a = run_at(threads, torus), b = run_at(threads, torus);
+    EXPECT_TRUE(same_bits(a.W, b.W)) << threads << " threads: weights differ between runs";
+    EXPECT_TRUE(same_bits(a.positions, b.positions)) << threads << " threads: positions differ between runs";
+    EXPECT_TRUE(same_bits(a.solved, b.solved)) << threads << " threads: factor solve differs between runs";
+    const double dW = relative_difference(one.W, a.W), dX = relative_difference(one.positions, a.positions),
+                 dS = relative_difference(one.solved, a.solved);
+    std::cout << threads << " threads vs 1: weights " << dW << ", positions " << dX << ", solve " << dS
+              << " (relative)\n";
+    EXPECT_LE(dW, 1e-12);
+    EXPECT_LE(dX, 1e-12);
+    EXPECT_LE(dS, 1e-12);
+  }
+}
+
+TEST(Parallel, BatchedDeformIsDeformPerTransformSet)
+{
+  TorusProblem torus;
+  ThreadCount count(3);
+  MaterialDeformer deformer;
+  ASSERT_TRUE(deformer.prepare(torus.problem()).ok);
+  std::vector<std::vector<AnchorTransform>> sets(5, torus.transforms());
+  for (size_t i = 0; i < sets.size(); ++i)
+  {
+    sets[i][1].angleDegrees = 10.0 * static_cast<double>(i);
+  }
+  std::vector<Points> batch;
+  const int solvesBefore = deformer.statistics().solves;
+  ASSERT_TRUE(deformer.deform_batch(sets, batch).ok);
+  EXPECT_EQ(deformer.statistics().solves, solvesBefore + 5);
+  for (size_t i = 0; i < sets.size(); ++i)
+  {
+    Points one;
+    ASSERT_TRUE(deformer.deform(sets[i], one).ok);
+    EXPECT_TRUE(same_bits(one, batch[i])) << "transform set " << i;
+  }
+}
+
+TEST(Parallel, DragIsBitwiseRepeatableAndAgreesAcrossThreadCounts)
+{
+  TorusProblem torus;
+  for (const AngleSolver solver : { AngleSolver::Parabolic, AngleSolver::BinarySearch, AngleSolver::BruteForce })
+  {
+    DragResult reference;
+    for (int threads : { 1, 2, 3 })
+    {
+      DragResult runs[2];
+      for (DragResult& run : runs)
+      {
+        ThreadCount count(threads);
+        MaterialDeformer deformer;
+        ASSERT_TRUE(deformer.prepare(torus.problem()).ok);
+        DragOptions o;
+        o.dragAnchor = 1;
+        o.target = deformer.anchorCentroids()[1] + Eigen::Vector3d(0.5, 0.0, 1.5);
+        o.solver = solver;
+        o.bruteForceSamples = 9;
+        o.coarseSamples = 7;
+        DragSolver drag;
+        const Report r = drag.solve(deformer, torus.transforms(), o, run);
+        ASSERT_TRUE(r.ok) << r.error;
+        EXPECT_EQ(deformer.statistics().solves, run.evaluations);
+      }
+      EXPECT_TRUE(same_bits(runs[0].positions, runs[1].positions)) << threads << " threads";
+      EXPECT_EQ(runs[0].angle, runs[1].angle);
+      EXPECT_EQ(runs[0].evaluations, runs[1].evaluations);
+      if (threads == 1)
+      {
+        reference = runs[0];
+        continue;
+      }
+      EXPECT_EQ(runs[0].evaluations, reference.evaluations);
+      EXPECT_LE(std::abs(runs[0].angle - reference.angle), 1e-12 * std::max(1.0, std::abs(reference.angle)));
+      EXPECT_LE(relative_difference(reference.positions, runs[0].positions), 1e-12)
+        << threads << " threads, solver " << static_cast<int>(solver);
+    }
+  }
+}
