@@ -4,13 +4,14 @@
 // makes an interactive update cheap.
 #include "LargeBuffer.h"
 #include "Ordering.h"
+#include "Parallel.h"
 #include "SolverBackend.h"
 #include "SupernodalKernels.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
-#include <mutex>
 
 namespace mdcore
 {
@@ -69,14 +70,18 @@ Csc permuted_lower(const SparseMatrix& A, const std::vector<int>& position)
 /// The left-looking factorization's pending updates: a finished supernode D whose rows below
 /// its columns are not all used yet waits, from row nextRow[D] on, in the list (head, next) of
 /// the supernode that row belongs to.
+/// next and nextRow are indexed by the finished supernode D, so subtree tasks can share them
+/// (each writes its own supernodes' entries); each task has its own head.
 struct PendingUpdates
 {
-  std::vector<int> head, next, nextRow;
+  std::vector<int> head;
+  int* next;
+  int* nextRow;
 
-  explicit PendingUpdates(int ns)
+  PendingUpdates(int ns, int* nextOf, int* nextRowOf)
     : head(static_cast<size_t>(ns), -1)
-    , next(static_cast<size_t>(ns), -1)
-    , nextRow(static_cast<size_t>(ns), 0)
+    , next(nextOf)
+    , nextRow(nextRowOf)
   {
   }
   void push(int D, int target)
@@ -84,6 +89,25 @@ struct PendingUpdates
     this->next[D] = this->head[target];
     this->head[target] = D;
   }
+};
+
+/// Independent subtrees of the supernodal elimination tree, for the threads (Parallel.h): the
+/// factorization and the solves run each subtree as one task, then the rest (the "top": every
+/// ancestor of a subtree, the separators of nested dissection) on one thread. Chosen from the
+/// pattern alone by splitting the heaviest subtree until each holds at most 1/32 of the work,
+/// so the same split serves every thread count (results agree bitwise between 2 and more
+/// threads).
+struct TreeSplit
+{
+  std::vector<int> first, last; ///< subtree t: supernodes [first[t], last[t]] (postorder; last: its root)
+  std::vector<int> top;         ///< the other supernodes, increasing
+  int numTopColumns = 0;
+  std::vector<int> topColumn; ///< slot -> column of the top supernodes, increasing
+  /// rows, except that subtree t's rows in the top are n + t numTopColumns + slot: its forward
+  /// updates of the top go to a buffer of its own, added to y in subtree order afterwards.
+  LargeVector<int> forwardRows;
+
+  bool empty() const { return this->first.size() < 2; }
 };
 
 /// Supernodal Cholesky factor P A P^T = L L^T. Supernode J owns the columns
@@ -102,6 +126,8 @@ struct SupernodalFactor
   LargeArray<double> value;
   std::vector<double> inverseDiagonal; ///< 1 / L_jj
   int maxRows = 0;
+  std::vector<int> superParent; ///< parent supernode, -1 for a root
+  TreeSplit split;
 
   /// Ordering and supernodal structure of the lower triangle A (compressed).
   void analyze(const SparseMatrix& A);
@@ -115,6 +141,17 @@ private:
   void find_supernodes(const std::vector<int>& parent, const std::vector<int>& count);
   void find_rows(const Csc& lower, const std::vector<int>& parent, const std::vector<int>& count);
   void lay_out_values();
+  void split_tree();
+  /// Assembles, updates and factors the supernodes J of one subtree [first, last] (or the
+  /// whole factor). pending: the lists, map: n scratch. false if a pivot block fails.
+  bool factor_range(int first,
+    int last,
+    const Csc& lower,
+    const kernels::FactorTable& K,
+    PendingUpdates& pending,
+    std::vector<int>& map,
+    double& minPivot,
+    double& maxPivot);
   void assemble(int J, const Csc& lower, std::vector<int>& map);
   void update(int J,
     int D,
@@ -135,6 +172,122 @@ void SupernodalFactor::analyze(const SparseMatrix& A)
   this->find_supernodes(S.parent, S.count);
   this->find_rows(permuted_lower(A, this->position), S.parent, S.count);
   this->lay_out_values();
+  const int ns = static_cast<int>(this->super.size()) - 1;
+  this->superParent.assign(static_cast<size_t>(ns), -1);
+  for (int J = 0; J < ns; ++J)
+  {
+    const int p = S.parent[this->super[J + 1] - 1];
+    this->superParent[J] = p >= 0 ? this->columnSuper[p] : -1;
+  }
+  this->split_tree();
+}
+
+void SupernodalFactor::split_tree()
+{
+  TreeSplit& T = this->split;
+  T = TreeSplit();
+  const int ns = static_cast<int>(this->super.size()) - 1;
+  // Too small to be worth tasks: one thread does it all.
+  if (!threading_available() || this->size < 20000)
+  {
+    return;
+  }
+  std::vector<double> work(static_cast<size_t>(ns));
+  std::vector<int> firstOf(static_cast<size_t>(ns));
+  std::vector<int> childHead(static_cast<size_t>(ns), -1), childNext(static_cast<size_t>(ns), -1);
+  double total = 0.0;
+  for (int J = 0; J < ns; ++J)
+  {
+    const double s = this->super[J + 1] - this->super[J], r = this->rowStart[J + 1] - this->rowStart[J];
+    work[J] += s * r * r; // its own block and the updates it sends, roughly
+    total += s * r * r;
+  }
+  std::fill(firstOf.begin(), firstOf.end(), -1);
+  std::vector<int> roots;
+  for (int J = 0; J < ns; ++J)
+  {
+    if (firstOf[J] < 0)
+    {
+      firstOf[J] = J;
+    }
+    const int P = this->superParent[J];
+    if (P >= 0)
+    {
+      work[P] += work[J];
+      firstOf[P] = firstOf[P] < 0 ? firstOf[J] : std::min(firstOf[P], firstOf[J]);
+    }
+    else
+    {
+      roots.push_back(J);
+    }
+  }
+  for (int J = ns - 1; J >= 0; --J)
+  {
+    const int P = this->superParent[J];
+    if (P >= 0)
+    {
+      childNext[J] = childHead[P];
+      childHead[P] = J;
+    }
+  }
+  // Split the heaviest candidate (ties: the lower index) into its children until none is
+  // heavier than total / 32.
+  std::vector<int> candidates = roots;
+  for (int step = 0; step < 4096 && !candidates.empty(); ++step)
+  {
+    size_t heaviest = 0;
+    for (size_t i = 1; i < candidates.size(); ++i)
+    {
+      if (work[candidates[i]] > work[candidates[heaviest]])
+      {
+        heaviest = i;
+      }
+    }
+    const int J = candidates[heaviest];
+    if (work[J] <= total / 32.0 || childHead[J] < 0)
+    {
+      break;
+    }
+    candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(heaviest));
+    T.top.push_back(J);
+    for (int C = childHead[J]; C >= 0; C = childNext[C])
+    {
+      candidates.push_back(C);
+    }
+  }
+  if (candidates.size() < 2)
+  {
+    T = TreeSplit();
+    return;
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::sort(T.top.begin(), T.top.end());
+  for (const int R : candidates)
+  {
+    T.first.push_back(firstOf[R]);
+    T.last.push_back(R);
+  }
+  std::vector<int> slot(static_cast<size_t>(this->size), -1);
+  for (const int J : T.top)
+  {
+    for (int c = this->super[J]; c < this->super[J + 1]; ++c)
+    {
+      slot[c] = T.numTopColumns++;
+      T.topColumn.push_back(c);
+    }
+  }
+  T.forwardRows.assign(this->rows.begin(), this->rows.end());
+  for (size_t t = 0; t < T.first.size(); ++t)
+  {
+    const int base = this->size + static_cast<int>(t) * T.numTopColumns;
+    for (int p = this->rowStart[T.first[t]]; p < this->rowStart[T.last[t] + 1]; ++p)
+    {
+      if (slot[this->rows[p]] >= 0)
+      {
+        T.forwardRows[p] = base + slot[this->rows[p]];
+      }
+    }
+  }
 }
 
 /// super and columnSuper from the postordered elimination tree and column counts: the
@@ -252,12 +405,96 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
     this->value.reset(static_cast<size_t>(this->valueStart.back())); // untouched until used
   }
   std::vector<int> map(static_cast<size_t>(n));
-  PendingUpdates pending(ns);
-  std::vector<double> work;
+  std::vector<int> next(static_cast<size_t>(ns), -1), nextRow(static_cast<size_t>(ns), 0);
+  PendingUpdates pending(ns, next.data(), nextRow.data());
   this->inverseDiagonal.resize(static_cast<size_t>(n));
   double minPivot = INFINITY, maxPivot = 0.0;
   const kernels::FactorTable& K = kernels::factor_kernels();
-  for (int J = 0; J < ns; ++J)
+  bool ok = true;
+  const TreeSplit& T = this->split;
+  if (T.empty() || thread_count() == 1)
+  {
+    ok = this->factor_range(0, ns - 1, lower, K, pending, map, minPivot, maxPivot);
+  }
+  else
+  {
+    // The subtrees concurrently: a subtree's supernodes receive updates only from inside it,
+    // and each task writes only its own blocks, pivots and next/nextRow entries. Its pushes
+    // onto the lists of top supernodes stay in its own head array, linked into the shared lists
+    // in subtree order before the top is factored (the order of a top block's updates then
+    // depends on the split only, not on the schedule).
+    const int numSubtrees = static_cast<int>(T.first.size());
+    std::vector<std::vector<int>> heads(static_cast<size_t>(numSubtrees));
+    std::vector<double> minPivots(static_cast<size_t>(numSubtrees), INFINITY);
+    std::vector<double> maxPivots(static_cast<size_t>(numSubtrees), 0.0);
+    std::vector<char> subtreeOk(static_cast<size_t>(numSubtrees), 0);
+    parallel_tasks(numSubtrees,
+      [&](int t)
+      {
+        PendingUpdates local(ns, next.data(), nextRow.data());
+        std::vector<int> localMap(static_cast<size_t>(n));
+        subtreeOk[t] = this->factor_range(T.first[t], T.last[t], lower, K, local, localMap, minPivots[t], maxPivots[t]);
+        // Only the lists of top supernodes outlive the task.
+        heads[t].resize(T.top.size());
+        for (size_t i = 0; i < T.top.size(); ++i)
+        {
+          heads[t][i] = local.head[T.top[i]];
+        }
+      });
+    for (int t = 0; t < numSubtrees; ++t)
+    {
+      ok = ok && subtreeOk[t];
+      minPivot = std::min(minPivot, minPivots[t]);
+      maxPivot = std::max(maxPivot, maxPivots[t]);
+    }
+    for (size_t i = 0; i < T.top.size(); ++i)
+    {
+      const int J = T.top[i];
+      for (int t = numSubtrees - 1; t >= 0; --t)
+      {
+        const int listHead = heads[t][i];
+        if (listHead < 0)
+        {
+          continue;
+        }
+        int tail = listHead;
+        while (next[tail] >= 0)
+        {
+          tail = next[tail];
+        }
+        next[tail] = pending.head[J];
+        pending.head[J] = listHead;
+      }
+    }
+    for (size_t i = 0; ok && i < T.top.size(); ++i)
+    {
+      ok = this->factor_range(T.top[i], T.top[i], lower, K, pending, map, minPivot, maxPivot);
+    }
+  }
+  if (!ok)
+  {
+    this->value.reset();
+    return "the matrix is not positive definite";
+  }
+  if (n > 0 && !pivots_look_definite(minPivot, maxPivot))
+  {
+    this->value.reset();
+    return "the matrix is singular or indefinite";
+  }
+  return {};
+}
+
+bool SupernodalFactor::factor_range(int first,
+  int last,
+  const Csc& lower,
+  const kernels::FactorTable& K,
+  PendingUpdates& pending,
+  std::vector<int>& map,
+  double& minPivot,
+  double& maxPivot)
+{
+  std::vector<double> work;
+  for (int J = first; J <= last; ++J)
   {
     this->assemble(J, lower, map);
     for (int D = pending.head[J], nextD; D != -1; D = nextD)
@@ -267,16 +504,10 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
     }
     if (!this->factor_block(J, K, pending, minPivot, maxPivot))
     {
-      this->value.reset();
-      return "the matrix is not positive definite";
+      return false;
     }
   }
-  if (n > 0 && !pivots_look_definite(minPivot, maxPivot))
-  {
-    this->value.reset();
-    return "the matrix is singular or indefinite";
-  }
-  return {};
+  return true;
 }
 
 /// Supernode J's block <- A's entries in its columns; map[i] <- the block row of row i.
@@ -454,35 +685,97 @@ private:
   void solve_in_pivot_order(const Gather& gather, const Scatter& scatter) const
   {
     const SupernodalFactor& F = this->factor;
+    const TreeSplit& T = F.split;
     const Eigen::Index n = F.size;
+    const int ns = static_cast<int>(F.super.size()) - 1;
+    const bool split = !T.empty() && thread_count() > 1;
+    const Eigen::Index numSubtrees = split ? static_cast<Eigen::Index>(T.first.size()) : 0;
+    // y (4 n), each subtree's forward updates of the top (4 numTopColumns each), then one
+    // 4 maxRows scratch per subtree (the first also serves the top and the serial solve).
+    const Eigen::Index topSize = 4 * static_cast<Eigen::Index>(T.numTopColumns);
+    const Eigen::Index scratch = 4 * static_cast<Eigen::Index>(F.maxRows);
+    const Eigen::Index size = 4 * n + numSubtrees * topSize + std::max<Eigen::Index>(1, numSubtrees) * scratch;
     // The workspace is reused between calls (no page faults on an interactive update); a
     // concurrent caller on the same solver gets its own.
-    std::unique_lock<std::mutex> lock(this->workspaceMutex, std::try_to_lock);
-    LargeVector<double> own;
-    LargeVector<double>& work = lock.owns_lock() ? this->workspace : own;
-    work.resize(static_cast<size_t>(4 * n + 4 * F.maxRows));
+    const bool own = !this->workspaceBusy.exchange(true, std::memory_order_acquire);
+    LargeVector<double> mine;
+    LargeVector<double>& work = own ? this->workspace : mine;
+    work.resize(static_cast<size_t>(size));
     double* y = work.data();
+    double* deltas = y + 4 * n;
+    double* scratches = deltas + numSubtrees * topSize;
     const int* order = F.order.data();
-    for (Eigen::Index k = 0; k < n; ++k)
+    parallel_for(0,
+      n,
+      1 << 14,
+      [&](Eigen::Index first, Eigen::Index last)
+      {
+        for (Eigen::Index k = first; k < last; ++k)
+        {
+          gather(order[k], y + 4 * k);
+        }
+      });
+    kernels::FactorView view{
+      ns, F.super.data(), F.rowStart.data(), F.rows.data(), F.valueStart.data(), F.value.get(), F.inverseDiagonal.data()
+    };
+    const kernels::FactorTable& K = kernels::factor_kernels();
+    if (!split)
     {
-      gather(order[k], y + 4 * k);
+      K.solve3(view, y, scratches);
     }
-    const kernels::FactorView view{ static_cast<int>(F.super.size()) - 1,
-      F.super.data(),
-      F.rowStart.data(),
-      F.rows.data(),
-      F.valueStart.data(),
-      F.value.get(),
-      F.inverseDiagonal.data() };
-    kernels::factor_kernels().solve3(view, y, y + 4 * n);
-    for (Eigen::Index k = 0; k < n; ++k)
+    else
     {
-      scatter(order[k], y + 4 * k);
+      // Forward: the subtrees concurrently, each adding its updates of the top into its own
+      // buffer (forwardRows), the buffers added to y in subtree order, then the top in order.
+      // Backward: the top first, then the subtrees concurrently (they only read the top).
+      std::fill(deltas, deltas + numSubtrees * topSize, 0.0);
+      kernels::FactorView forward = view;
+      forward.rows = T.forwardRows.data();
+      parallel_tasks(static_cast<int>(numSubtrees),
+        [&](int t) { K.forward3(forward, T.first[t], T.last[t] + 1, y, scratches + t * scratch); });
+      for (int slot = 0; slot < T.numTopColumns; ++slot)
+      {
+        double* target = y + 4 * static_cast<Eigen::Index>(T.topColumn[slot]);
+        for (Eigen::Index t = 0; t < numSubtrees; ++t)
+        {
+          const double* d = deltas + t * topSize + 4 * slot;
+          for (int q = 0; q < 4; ++q)
+          {
+            target[q] += d[q];
+          }
+        }
+      }
+      for (const int J : T.top)
+      {
+        K.forward3(view, J, J + 1, y, scratches);
+      }
+      for (auto J = T.top.rbegin(); J != T.top.rend(); ++J)
+      {
+        K.backward3(view, *J, *J + 1, y, scratches);
+      }
+      parallel_tasks(static_cast<int>(numSubtrees),
+        [&](int t) { K.backward3(view, T.first[t], T.last[t] + 1, y, scratches + t * scratch); });
+    }
+    parallel_for(0,
+      n,
+      1 << 14,
+      [&](Eigen::Index first, Eigen::Index last)
+      {
+        for (Eigen::Index k = first; k < last; ++k)
+        {
+          scatter(order[k], y + 4 * k);
+        }
+      });
+    if (own)
+    {
+      this->workspaceBusy.store(false, std::memory_order_release);
     }
   }
 
   SupernodalFactor factor;
-  mutable std::mutex workspaceMutex;
+  /// The reused workspace is taken (a flag, not a mutex: a thread waiting inside a parallel
+  /// solve may run another solve of this backend, which must then not wait for it).
+  mutable std::atomic<bool> workspaceBusy{ false };
   mutable LargeVector<double> workspace;
 };
 } // namespace

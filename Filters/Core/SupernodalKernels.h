@@ -41,6 +41,12 @@ struct FactorTable
   void (*solve_right_transposed)(int m, int s, const double* L, double* B, int ld);
   /// y (#columns by 4, row-major, in pivot order) <- (L L^T)^-1 y; Y: scratch of 4 maxRows.
   void (*solve3)(const FactorView& F, double* y, double* Y);
+  /// The two halves of solve3 on the supernodes [first, last): forward (L z = y, in increasing
+  /// order; it reads and writes y at the supernodes' rows) and backward (L^T x = z, in
+  /// decreasing order; it writes y at the supernodes' columns only). solve3 is forward then
+  /// backward on all supernodes.
+  void (*forward3)(const FactorView& F, int first, int last, double* y, double* Y);
+  void (*backward3)(const FactorView& F, int first, int last, double* y, double* Y);
 };
 
 /// The kernels of chosen_kernel_set().

@@ -259,12 +259,11 @@ inline Row4 dot_rows(const double* Y, const double* L, int begin, int end)
   return sum(a, b);
 }
 
-void solve3(const FactorView& F, double* y, double* Y)
+void forward3(const FactorView& F, int first, int last, double* y, double* Y)
 {
-  const int ns = F.numSupernodes;
   const double* invDiag = F.inverseDiagonal;
   // Forward: L z = b, one supernode at a time on a gathered copy of its rows.
-  for (int J = 0; J < ns; ++J)
+  for (int J = first; J < last; ++J)
   {
     const int f = F.super[J], s = F.super[J + 1] - f;
     const int* rowsJ = F.rows + F.rowStart[J];
@@ -300,8 +299,13 @@ void solve3(const FactorView& F, double* y, double* Y)
       store_row(y + 4 * static_cast<std::ptrdiff_t>(rowsJ[k]), load_row(Y + 4 * k));
     }
   }
+}
+
+void backward3(const FactorView& F, int first, int last, double* y, double* Y)
+{
+  const double* invDiag = F.inverseDiagonal;
   // Backward: L^T x = z.
-  for (int J = ns - 1; J >= 0; --J)
+  for (int J = last - 1; J >= first; --J)
   {
     const int f = F.super[J], s = F.super[J + 1] - f;
     const int* rowsJ = F.rows + F.rowStart[J];
@@ -342,9 +346,16 @@ void solve3(const FactorView& F, double* y, double* Y)
     std::copy(Y, Y + 4 * s, y + 4 * static_cast<std::ptrdiff_t>(f));
   }
 }
+
+void solve3(const FactorView& F, double* y, double* Y)
+{
+  forward3(F, 0, F.numSupernodes, y, Y);
+  backward3(F, 0, F.numSupernodes, y, Y);
+}
 } // namespace
 
-const FactorTable factor_table = { MDCORE_KERNELS_NAME, gemm_nt, cholesky, solve_right_transposed, solve3 };
+const FactorTable
+  factor_table = { MDCORE_KERNELS_NAME, gemm_nt, cholesky, solve_right_transposed, solve3, forward3, backward3 };
 } // namespace MDCORE_KERNELS_NAMESPACE
 } // namespace kernels
 } // namespace mdcore

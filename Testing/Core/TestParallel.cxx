@@ -44,11 +44,12 @@ bool same_bits(const A& a, const A& b)
 }
 
 /// A torus large enough that every parallel loop of prepare and deform is cut into several
-/// chunks at 2 and 3 threads (more than 3 * 32 blocks of 256 energy faces), with four anchors:
-/// two pinned rings (0, 1) and two free rings (2, 3), so the weight solve has four columns.
+/// chunks at 2 and 3 threads (more than 3 * 32 blocks of 256 energy faces; more than 20000 unknowns in both systems, so
+/// both factorizations and solves run on subtrees), with four anchors: two pinned rings (0, 1) and two free rings (2,
+/// 3), so the weight solve has four columns.
 struct TorusProblem
 {
-  TriangleMesh mesh = make_torus(3.0, 1.0, 240, 64);
+  TriangleMesh mesh = make_torus(3.0, 1.0, 300, 80);
   DeformProblem problem()
   {
     const auto ring = [](double angle)
