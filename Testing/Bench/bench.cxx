@@ -6,7 +6,10 @@
 // code (vtkMaterialDeformAdapter.h) merges back into the torus before the same problem: the
 // cost of MergePoints beside the indexed row, and a check that the weld reproduces the torus.
 //
-//   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]
+//   bench [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH] [--threads 1,2]
+//
+// --threads LIST: instead of the tables, each indexed row once per thread count (the child's
+// MDCORE_NUM_THREADS), side by side, with the speedup of the last count over the first.
 
 #include "IdenticalPoints.h"
 #include "MaterialDeformer.h"
@@ -804,10 +807,92 @@ std::string load()
   return a + " " + b + " " + c;
 }
 
+/// bench --threads: each case's indexed row at every thread count (MDCORE_NUM_THREADS of the
+/// child), one line per case, and the speedup of the last count over the first.
+template<typename Cases>
+int thread_table(const char* self,
+  const Cases& cases,
+  const std::vector<std::string>& backends,
+  int updates,
+  long long maxFaces,
+  const std::vector<int>& threadCounts)
+{
+  std::cout << "MaterialDeform core benchmark by thread count (median of " << updates
+            << " updates; each cell a fresh process with MDCORE_NUM_THREADS set)\n"
+            << "load average at start: " << load() << "\n"
+            << "per thread count T: prep = prepare() cold, upd = deform(), bare = fused solve3, peak = VmHWM; "
+               "x = the first count's time / the last's\n\n";
+  std::ostringstream head;
+  char cell[128];
+  std::snprintf(cell, sizeof cell, "%-15s %-8s %8s", "mesh", "backend", "faces");
+  head << cell;
+  for (const int t : threadCounts)
+  {
+    std::snprintf(cell, sizeof cell, " | T=%-2d %8s %8s %8s %6s", t, "prep ms", "upd ms", "bare ms", "MB");
+    head << cell;
+  }
+  head << " | prep x  upd x bare x  upd/bare";
+  std::cout << head.str() << "\n" << std::string(head.str().size(), '-') << std::endl;
+  int failures = 0;
+  for (const auto& c : cases)
+  {
+    if ((maxFaces >= 0 && c.faces > maxFaces) || (c.spec.rfind("obj:", 0) == 0 && !std::ifstream(c.spec.substr(4))))
+    {
+      continue;
+    }
+    for (const std::string& b : backends)
+    {
+      std::vector<Row> rows;
+      for (const int t : threadCounts)
+      {
+        setenv("MDCORE_NUM_THREADS", std::to_string(t).c_str(), 1);
+        rows.push_back(run_child(self, c.spec, b, updates));
+      }
+      unsetenv("MDCORE_NUM_THREADS");
+      std::ostringstream line;
+      std::snprintf(cell, sizeof cell, "%-15s %-8s %8s", c.name.c_str(), b.c_str(), rows[0].get("faces").c_str());
+      line << cell;
+      bool failed = false;
+      for (size_t i = 0; i < rows.size(); ++i)
+      {
+        failed = failed || rows[i].kv.count("error");
+        std::snprintf(cell,
+          sizeof cell,
+          " | %4s %8s %8s %8s %6s",
+          "",
+          fixed(rows[i].get("prepare_ms"), 1).c_str(),
+          fixed(rows[i].get("update_ms"), 2).c_str(),
+          fixed(rows[i].get("bare_ms"), 2).c_str(),
+          fixed(rows[i].get("peak_mb"), 0).c_str());
+        line << cell;
+      }
+      if (failed)
+      {
+        std::cout << c.name << " [" << b << "]: FAILED\n";
+        ++failures;
+        continue;
+      }
+      const auto ratio = [&](const char* key)
+      { return std::atof(rows.front().get(key).c_str()) / std::atof(rows.back().get(key).c_str()); };
+      std::snprintf(cell,
+        sizeof cell,
+        " | %6.2f %6.2f %6.2f %9.2f",
+        ratio("prepare_ms"),
+        ratio("update_ms"),
+        ratio("bare_ms"),
+        std::atof(rows.back().get("update_ms").c_str()) / std::atof(rows.back().get("bare_ms").c_str()));
+      line << cell;
+      std::cout << line.str() << std::endl;
+    }
+  }
+  std::cout << "\nload average at end: " << load() << "\n";
+  return failures ? 1 : 0;
+}
+
 int usage(const char* self)
 {
   std::cerr << "usage: " << self
-            << " [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH]\n";
+            << " [--max-faces N] [--backend builtin|ldlt|cholmod|both] [--updates N] [--cat PATH] [--threads 1,2]\n";
   return 2;
 }
 } // namespace
@@ -837,6 +922,7 @@ int main(int argc, char** argv)
   const bool haveCholmod = SparseSPDSolver::available(SparseSPDSolver::Backend::Cholmod);
   std::string backend = haveCholmod ? "both" : "builtin";
   std::string catPath = "/work/shared/data/sumner/cat-poses/cat-reference.obj";
+  std::vector<int> threadCounts;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -864,6 +950,24 @@ int main(int argc, char** argv)
     else if (arg == "--cat")
     {
       catPath = argv[++i];
+    }
+    else if (arg == "--threads")
+    {
+      std::istringstream list(argv[++i]);
+      std::string item;
+      while (std::getline(list, item, ','))
+      {
+        const int t = std::atoi(item.c_str());
+        if (t < 1)
+        {
+          return usage(argv[0]);
+        }
+        threadCounts.push_back(t);
+      }
+      if (threadCounts.empty())
+      {
+        return usage(argv[0]);
+      }
     }
     else
     {
@@ -904,6 +1008,10 @@ int main(int argc, char** argv)
   }
   cases.insert(cases.begin() + 2, Case{ "cat-reference", "obj:" + catPath, 14410 });
 
+  if (!threadCounts.empty())
+  {
+    return thread_table(argv[0], cases, backends, updates, maxFaces, threadCounts);
+  }
   std::cout << "MaterialDeform core benchmark (median of " << updates << " updates; each row a fresh process)\n"
             << "load average at start: " << load() << "\n"
             << "prep = prepare(): blend weights + both factorizations, the first (cold) call in a fresh process;"
