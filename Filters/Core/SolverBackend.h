@@ -40,6 +40,9 @@ public:
 
   /// Entries stored for the factor (see SparseSPDSolver::factorNonZeros()); -1 if unknown.
   virtual Eigen::Index factorNonZeros() const = 0;
+
+  /// How the analysis splits for threads (see SparseSPDSolver::treeSplit()).
+  virtual TreeSplitShares treeSplit() const { return {}; }
 };
 
 /// A backend of this build.

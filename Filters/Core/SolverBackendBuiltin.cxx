@@ -106,6 +106,7 @@ struct TreeSplit
   /// rows, except that subtree t's rows in the top are n + t numTopColumns + slot: its forward
   /// updates of the top go to a buffer of its own, added to y in subtree order afterwards.
   LargeVector<int> forwardRows;
+  TreeSplitShares shares;
 
   bool empty() const { return this->first.size() < 2; }
 };
@@ -159,7 +160,22 @@ private:
     const std::vector<int>& map,
     PendingUpdates& pending,
     std::vector<double>& work);
-  bool factor_block(int J, const kernels::FactorTable& K, PendingUpdates& pending, double& minPivot, double& maxPivot);
+  bool factor_block(int J,
+    const kernels::FactorTable& K,
+    PendingUpdates& pending,
+    double& minPivot,
+    double& maxPivot,
+    bool rowsInParallel = false);
+  /// factor_range of one top supernode with its block's rows cut into fixed chunks (Parallel.h):
+  /// each chunk applies every pending update (in list order) to its own rows, then the rows
+  /// below the diagonal block are solved by chunks too. The pending lists move on after.
+  bool factor_top(int J,
+    const Csc& lower,
+    const kernels::FactorTable& K,
+    PendingUpdates& pending,
+    std::vector<int>& map,
+    double& minPivot,
+    double& maxPivot);
 };
 
 void SupernodalFactor::analyze(const SparseMatrix& A)
@@ -267,6 +283,31 @@ void SupernodalFactor::split_tree()
     T.first.push_back(firstOf[R]);
     T.last.push_back(R);
   }
+  // The shares (SparseSPDSolver::treeSplit()).
+  std::vector<double> entries(static_cast<size_t>(ns), 0.0);
+  double totalEntries = 0.0;
+  for (int J = 0; J < ns; ++J)
+  {
+    const double s = this->super[J + 1] - this->super[J], r = this->rowStart[J + 1] - this->rowStart[J];
+    entries[J] += s * r - s * (s - 1) / 2;
+    totalEntries += s * r - s * (s - 1) / 2;
+    if (this->superParent[J] >= 0)
+    {
+      entries[this->superParent[J]] += entries[J];
+    }
+  }
+  T.shares.subtrees = static_cast<int>(candidates.size());
+  T.shares.largestSubtreeWork = T.shares.largestSubtreeEntries = 0.0;
+  double subtreeWork = 0.0, subtreeEntries = 0.0;
+  for (const int R : candidates)
+  {
+    subtreeWork += work[R];
+    subtreeEntries += entries[R];
+    T.shares.largestSubtreeWork = std::max(T.shares.largestSubtreeWork, work[R] / total);
+    T.shares.largestSubtreeEntries = std::max(T.shares.largestSubtreeEntries, entries[R] / totalEntries);
+  }
+  T.shares.topWork = 1.0 - subtreeWork / total;
+  T.shares.topEntries = 1.0 - subtreeEntries / totalEntries;
   std::vector<int> slot(static_cast<size_t>(this->size), -1);
   for (const int J : T.top)
   {
@@ -468,7 +509,7 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
     }
     for (size_t i = 0; ok && i < T.top.size(); ++i)
     {
-      ok = this->factor_range(T.top[i], T.top[i], lower, K, pending, map, minPivot, maxPivot);
+      ok = this->factor_top(T.top[i], lower, K, pending, map, minPivot, maxPivot);
     }
   }
   if (!ok)
@@ -508,6 +549,89 @@ bool SupernodalFactor::factor_range(int first,
     }
   }
   return true;
+}
+
+bool SupernodalFactor::factor_top(int J,
+  const Csc& lower,
+  const kernels::FactorTable& K,
+  PendingUpdates& pending,
+  std::vector<int>& map,
+  double& minPivot,
+  double& maxPivot)
+{
+  this->assemble(J, lower, map);
+  const int f = this->super[J], l = this->super[J + 1];
+  const int r = this->rowStart[J + 1] - this->rowStart[J];
+  double* LJ = this->value.get() + this->valueStart[J];
+  // The pending updates in list order, with the rows [p1, p2) of each in J's columns.
+  struct Pending
+  {
+    int D, p1, p2;
+  };
+  std::vector<Pending> updates;
+  for (int D = pending.head[J]; D != -1; D = pending.next[D])
+  {
+    const int* rowsD = this->rows.data() + this->rowStart[D];
+    const int rD = this->rowStart[D + 1] - this->rowStart[D];
+    const int p1 = pending.nextRow[D];
+    int p2 = p1;
+    while (p2 < rD && rowsD[p2] < l)
+    {
+      ++p2;
+    }
+    updates.push_back({ D, p1, p2 });
+  }
+  // A chunk owns J's block rows [a, b): the rows of D that map there are contiguous (both row
+  // lists are sorted), so each update is a smaller product for those rows only.
+  parallel_chunks(r,
+    64,
+    [&](int, Eigen::Index a, Eigen::Index b)
+    {
+      std::vector<double> work;
+      for (const Pending& u : updates)
+      {
+        const int* rowsD = this->rows.data() + this->rowStart[u.D];
+        const int rD = this->rowStart[u.D + 1] - this->rowStart[u.D], sD = this->super[u.D + 1] - this->super[u.D];
+        const auto firstAtOrAfter = [&](int lo, int hi, Eigen::Index bound)
+        {
+          while (lo < hi)
+          {
+            const int mid = lo + (hi - lo) / 2;
+            (map[rowsD[mid]] < bound ? lo = mid + 1 : hi = mid);
+          }
+          return lo;
+        };
+        const int i0 = firstAtOrAfter(u.p1, rD, a), i1 = firstAtOrAfter(i0, rD, b);
+        const int m1 = u.p2 - u.p1, mm = i1 - i0;
+        if (mm <= 0 || m1 <= 0)
+        {
+          continue;
+        }
+        const double* LD = this->value.get() + this->valueStart[u.D];
+        work.resize(static_cast<size_t>(mm) * m1);
+        K.gemm_nt(mm, m1, sD, LD + i0, rD, LD + u.p1, rD, work.data());
+        for (int jj = 0; jj < m1; ++jj)
+        {
+          double* column = LJ + static_cast<Offset>(rowsD[u.p1 + jj] - f) * r;
+          const double* cc = work.data() + static_cast<Offset>(jj) * mm;
+          for (int ii = std::max(i0, u.p1 + jj); ii < i1; ++ii)
+          {
+            column[map[rowsD[ii]]] -= cc[ii - i0];
+          }
+        }
+      }
+    });
+  for (const Pending& u : updates)
+  {
+    const int* rowsD = this->rows.data() + this->rowStart[u.D];
+    const int rD = this->rowStart[u.D + 1] - this->rowStart[u.D];
+    pending.nextRow[u.D] = u.p2;
+    if (u.p2 < rD)
+    {
+      pending.push(u.D, this->columnSuper[rowsD[u.p2]]);
+    }
+  }
+  return this->factor_block(J, K, pending, minPivot, maxPivot, true);
 }
 
 /// Supernode J's block <- A's entries in its columns; map[i] <- the block row of row i.
@@ -579,7 +703,8 @@ bool SupernodalFactor::factor_block(int J,
   const kernels::FactorTable& K,
   PendingUpdates& pending,
   double& minPivot,
-  double& maxPivot)
+  double& maxPivot,
+  bool rowsInParallel)
 {
   const int f = this->super[J], s = this->super[J + 1] - f;
   const int* rowsJ = this->rows.data() + this->rowStart[J];
@@ -598,7 +723,18 @@ bool SupernodalFactor::factor_block(int J,
   }
   if (r > s)
   {
-    K.solve_right_transposed(r - s, s, LJ, LJ + s, r);
+    if (rowsInParallel)
+    {
+      // B L^-T row by row: chunks of rows are independent.
+      parallel_chunks(r - s,
+        64,
+        [&](int, Eigen::Index a, Eigen::Index b)
+        { K.solve_right_transposed(static_cast<int>(b - a), s, LJ, LJ + s + a, r); });
+    }
+    else
+    {
+      K.solve_right_transposed(r - s, s, LJ, LJ + s, r);
+    }
     pending.nextRow[J] = s;
     pending.push(J, this->columnSuper[rowsJ[s]]);
   }
@@ -677,6 +813,8 @@ public:
   }
 
   Eigen::Index factorNonZeros() const override { return this->factor.stored_entries(); }
+
+  TreeSplitShares treeSplit() const override { return this->factor.split.shares; }
 
 private:
   /// Solves for three columns: gather(i, y) fills the 4 doubles of original row i (three

@@ -214,6 +214,11 @@ bool SparseSPDSolver::factorize(const SparseMatrix& A)
   return this->analyzePattern(A) && this->factorizeNumeric(A);
 }
 
+TreeSplitShares SparseSPDSolver::treeSplit() const
+{
+  return this->P->backend ? this->P->backend->treeSplit() : TreeSplitShares();
+}
+
 Eigen::Index SparseSPDSolver::factorNonZeros() const
 {
   return this->P->backend ? this->P->backend->factorNonZeros() : -1;

@@ -17,6 +17,19 @@ namespace mdcore
 /// CHOLMOD (supernodal, through Eigen's wrapper) when the core was built with SuiteSparse; the
 /// benchmark compares them. Each backend implements SolverBackend (SolverBackend.h) in a file
 /// of its own.
+/// How a factorization splits for threads (Parallel.h): the built-in backend runs independent
+/// subtrees of its elimination tree as tasks, then the rest (the top: the subtrees' ancestors)
+/// on one thread. Shares of the estimated factorization work (per supernode, columns times
+/// rows squared) and of the stored factor entries (the work of a back-substitution).
+struct TreeSplitShares
+{
+  int subtrees = 0;                   ///< 0: no split (small matrix, no threads, other backend)
+  double topWork = 1.0;               ///< the top's share of the factorization work
+  double largestSubtreeWork = 0.0;    ///< the largest subtree's share
+  double topEntries = 1.0;            ///< the top's share of the factor's entries
+  double largestSubtreeEntries = 0.0; ///< the largest subtree's share
+};
+
 class SparseSPDSolver
 {
 public:
@@ -78,6 +91,8 @@ public:
   /// Entries stored for the factor L (fill-in, including the explicit zeros of the
   /// supernodal blocks' lower trapezoids), for the benchmark; -1 if the backend does not say.
   Eigen::Index factorNonZeros() const;
+  /// The built-in backend's split of the analyzed pattern (defaults for the other backends).
+  TreeSplitShares treeSplit() const;
   const std::string& error() const { return this->Error; }
   Backend backend() const { return this->Kind; }
 
