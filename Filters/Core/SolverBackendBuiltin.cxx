@@ -307,6 +307,12 @@ void SupernodalFactor::split_tree()
     T.shares.largestSubtreeEntries = std::max(T.shares.largestSubtreeEntries, entries[R] / totalEntries);
   }
   T.shares.topWork = 1.0 - subtreeWork / total;
+  T.shares.topDiagonalWork = 0.0;
+  for (const int J : T.top)
+  {
+    const double s = this->super[J + 1] - this->super[J];
+    T.shares.topDiagonalWork += s * s * s / 3.0 / total;
+  }
   T.shares.topEntries = 1.0 - subtreeEntries / totalEntries;
   std::vector<int> slot(static_cast<size_t>(this->size), -1);
   for (const int J : T.top)

@@ -26,6 +26,7 @@ struct TreeSplitShares
   int subtrees = 0;                   ///< 0: no split (small matrix, no threads, other backend)
   double topWork = 1.0;               ///< the top's share of the factorization work
   double largestSubtreeWork = 0.0;    ///< the largest subtree's share
+  double topDiagonalWork = 0.0;       ///< the top's dense diagonal Cholesky blocks (serial)
   double topEntries = 1.0;            ///< the top's share of the factor's entries
   double largestSubtreeEntries = 0.0; ///< the largest subtree's share
 };
