@@ -49,7 +49,9 @@ endif ()
 # CoreTests under valgrind memcheck (not in sanitized builds: ASan and valgrind do not mix), all
 # but three long repetitions of paths other tests already take (about 80 % of the native time,
 # so of valgrind's ~100x: the brute-force drag sweep, the drag determinism reruns and the
-# refactorization loop); the ASan + UBSan suite runs them too. Label Valgrind: `ctest -L Valgrind`
+# refactorization loop) and the two thread-count sweeps of TestParallel (each prepares a 48k-face
+# torus many times; Parallel.BatchedDeformIsDeformPerTransformSet keeps the threaded paths under
+# valgrind); the ASan + UBSan suite runs them too. Label Valgrind: `ctest -L Valgrind`
 # runs it alone, `ctest -LE Valgrind` skips it.
 # valgrind.supp holds the only suppression needed: glibc's per-thread TLS blocks of threads that
 # are still alive (CHOLMOD's OpenMP pool) or whose stacks glibc caches, reported as "possibly lost".
@@ -60,6 +62,6 @@ if (VALGRIND_EXECUTABLE AND MATERIALDEFORM_SANITIZE STREQUAL "OFF")
             --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=1 --track-origins=yes
             "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp" --gen-suppressions=all
             "$<TARGET_FILE:CoreTests>"
-            "--gtest_filter=-DragSolver.Fig9SolversAgreeWithBruteForce:DragSolver.Deterministic:SparseSPDSolver/SolverTest.NumericRefactorizationReusesTheAnalysis/*")
+            "--gtest_filter=-DragSolver.Fig9SolversAgreeWithBruteForce:DragSolver.Deterministic:SparseSPDSolver/SolverTest.NumericRefactorizationReusesTheAnalysis/*:Parallel.PrepareAndUpdateAreBitwiseRepeatableAndAgreeAcrossThreadCounts:Parallel.DragIsBitwiseRepeatableAndAgreesAcrossThreadCounts")
   set_tests_properties(Core.Valgrind PROPERTIES LABELS Valgrind TIMEOUT 1800)
 endif ()
