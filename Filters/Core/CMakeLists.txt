@@ -20,6 +20,7 @@ add_library(MaterialDeformCore STATIC
   RhsKernels.cxx
   Shapes.cxx
   SparseSPDSolver.cxx
+  SupernodalFactor.cxx
   Stiffness.cxx
   SupernodalKernels.cxx
   SurfaceDistance.cxx
