@@ -227,19 +227,24 @@ Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix&
   return rhs;
 }
 
-/// refined_solve with the columns of rhs cut into fixed chunks (Parallel.h), each chunk its own
-/// back-substitutions on the shared factor: every column's arithmetic is that of the whole
-/// solve, so the chunking does not change it.
+/// refined_solve with the columns of rhs in groups of three, the width of the solver's fused
+/// back-substitution (which runs its subtrees in parallel); with more than one group, the
+/// groups concurrently. The groups do not depend on the thread count, and every column's
+/// arithmetic is that of its group's solve.
 Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
 {
-  if (chunk_count(rhs.cols(), 1) <= 1)
+  const Eigen::Index k = rhs.cols(), groups = (k + 2) / 3;
+  if (chunk_count(groups, 1) <= 1)
   {
     return refined_solve(solver, L, std::move(rhs));
   }
-  parallel_chunks(rhs.cols(),
+  parallel_chunks(groups,
     1,
     [&](int, Eigen::Index first, Eigen::Index last)
-    { rhs.middleCols(first, last - first) = refined_solve(solver, L, rhs.middleCols(first, last - first)); });
+    {
+      const Eigen::Index begin = 3 * first, count = std::min(k, 3 * last) - begin;
+      rhs.middleCols(begin, count) = refined_solve(solver, L, rhs.middleCols(begin, count));
+    });
   return rhs;
 }
 } // namespace
@@ -265,6 +270,114 @@ Report blend_weights(int numFaces,
   return report;
 }
 
+Report analyze_blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  BlendWeightSystem& S,
+  BlendSolveCounts* counts)
+{
+  Report report;
+  const int numFields = static_cast<int>(bendings.size());
+  std::vector<int> freeIndex;
+  int numFree = 0;
+  S = BlendWeightSystem();
+  S.W.assign(
+    static_cast<size_t>(numFields), anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace, freeIndex, numFree));
+  if (numFree == 0 || numFields == 0)
+  {
+    return report;
+  }
+  S.unknown = weight_unknowns(duals, activeFace, freeIndex, numFree, faceLabel, S.numUnknowns, report);
+  if (S.numUnknowns == 0)
+  {
+    return report;
+  }
+  // Every field's Laplacian has the pattern of the dual graph on the unknowns: one symbolic
+  // analysis, then one numeric factorization per field.
+  S.firstL =
+    weight_laplacian(duals, bendings[0], anchorOfFace, numAnchors, activeFace, S.unknown, S.numUnknowns, S.firstRhs);
+  if (!S.solver.analyzePattern(S.firstL))
+  {
+    return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field 1: " : "blend-weight Laplacian: ") +
+                       S.solver.error());
+  }
+  if (counts)
+  {
+    counts->analyses += S.solver.analysisCount();
+  }
+  return report;
+}
+
+Report solve_blend_weights(const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  BlendWeightSystem& S,
+  const ProgressFunction& progress,
+  BlendSolveCounts* counts)
+{
+  Report report;
+  const int numFields = static_cast<int>(bendings.size());
+  if (S.numUnknowns == 0)
+  {
+    return report;
+  }
+  const auto aborted = [&](double fraction) { return progress && !progress(fraction); };
+  const int numFaces = static_cast<int>(S.unknown.size());
+  for (int c = 0; c < numFields; ++c)
+  {
+    const auto fraction = [&](double f) { return (c + f) / numFields; };
+    Eigen::MatrixXd rhs;
+    SparseMatrix L;
+    if (c == 0)
+    {
+      L = std::move(S.firstL);
+      rhs = std::move(S.firstRhs);
+    }
+    else
+    {
+      L = weight_laplacian(
+        duals, bendings[static_cast<size_t>(c)], anchorOfFace, numAnchors, activeFace, S.unknown, S.numUnknowns, rhs);
+    }
+    if (aborted(fraction(0.2)))
+    {
+      report.aborted = true;
+      return report.fail("aborted");
+    }
+    if (!S.solver.factorizeNumeric(L))
+    {
+      return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field " + std::to_string(c + 1) + ": "
+                                        : std::string("blend-weight Laplacian: ")) +
+                         S.solver.error());
+    }
+    if (aborted(fraction(0.7)))
+    {
+      report.aborted = true;
+      return report.fail("aborted");
+    }
+    const Eigen::MatrixXd x = refined_solve_columns(S.solver, L, std::move(rhs));
+    Weights& Wc = S.W[static_cast<size_t>(c)];
+    for (int f = 0; f < numFaces; ++f)
+    {
+      if (S.unknown[f] >= 0)
+      {
+        Wc.row(f) = x.row(S.unknown[f]);
+      }
+    }
+  }
+  if (counts)
+  {
+    counts->numericFactorizations += S.solver.numericFactorizationCount();
+  }
+  S.solver = SparseSPDSolver();
+  return report;
+}
+
 Report blend_weights(int numFaces,
   const std::vector<DualEdge>& duals,
   const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
@@ -276,63 +389,22 @@ Report blend_weights(int numFaces,
   const ProgressFunction& progress,
   BlendSolveCounts* counts)
 {
-  Report report;
-  const int numFields = static_cast<int>(bendings.size());
-  const auto aborted = [&](double fraction) { return progress && !progress(fraction); };
-  std::vector<int> freeIndex;
-  int numFree = 0;
-  fieldW.assign(
-    static_cast<size_t>(numFields), anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace, freeIndex, numFree));
-  if (numFree == 0 || numFields == 0)
+  BlendWeightSystem S;
+  Report report =
+    analyze_blend_weights(numFaces, duals, bendings, anchorOfFace, numAnchors, activeFace, faceLabel, S, counts);
+  if (report.ok)
   {
-    return report;
-  }
-  int numUnknowns = 0;
-  const std::vector<int> unknown =
-    weight_unknowns(duals, activeFace, freeIndex, numFree, faceLabel, numUnknowns, report);
-  if (numUnknowns == 0)
-  {
-    return report;
-  }
-  // Every field's Laplacian has the pattern of the dual graph on the unknowns: one symbolic
-  // analysis, then one numeric factorization per field.
-  SparseSPDSolver solver;
-  for (int c = 0; c < numFields; ++c)
-  {
-    const auto fraction = [&](double f) { return (c + f) / numFields; };
-    Eigen::MatrixXd rhs;
-    const SparseMatrix L = weight_laplacian(
-      duals, bendings[static_cast<size_t>(c)], anchorOfFace, numAnchors, activeFace, unknown, numUnknowns, rhs);
-    if (aborted(fraction(0.2)))
+    const Report solved =
+      solve_blend_weights(duals, bendings, anchorOfFace, numAnchors, activeFace, S, progress, counts);
+    if (!solved.ok)
     {
-      report.aborted = true;
-      return report.fail("aborted");
-    }
-    if ((c == 0 && !solver.analyzePattern(L)) || !solver.factorizeNumeric(L))
-    {
-      return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field " + std::to_string(c + 1) + ": "
-                                        : std::string("blend-weight Laplacian: ")) +
-                         solver.error());
-    }
-    if (aborted(fraction(0.7)))
-    {
-      report.aborted = true;
-      return report.fail("aborted");
-    }
-    const Eigen::MatrixXd x = refined_solve_columns(solver, L, std::move(rhs));
-    Weights& Wc = fieldW[static_cast<size_t>(c)];
-    for (int f = 0; f < numFaces; ++f)
-    {
-      if (unknown[f] >= 0)
-      {
-        Wc.row(f) = x.row(unknown[f]);
-      }
+      report.aborted = solved.aborted;
+      report.fail(solved.error);
     }
   }
-  if (counts)
+  if (report.ok)
   {
-    counts->analyses += solver.analysisCount();
-    counts->numericFactorizations += solver.numericFactorizationCount();
+    fieldW = std::move(S.W);
   }
   return report;
 }

@@ -54,4 +54,41 @@ Report blend_weights(int numFaces,
   std::vector<Weights>& W,
   const ProgressFunction& progress = {},
   BlendSolveCounts* counts = nullptr);
+
+/// The multi-field blend_weights in its two steps, for a caller that schedules the symbolic
+/// analysis apart from the numeric work (MaterialDeformer analyses both of its systems
+/// together, then factors them one after the other: one numeric factorization's workspace at
+/// a time). Between the steps this holds the analysis and field 0's Laplacian.
+struct BlendWeightSystem
+{
+  std::vector<Weights> W;   ///< per field: the rows known before the solve, then all of them
+  std::vector<int> unknown; ///< #F: the face's unknown, or -1
+  int numUnknowns = 0;
+  SparseSPDSolver solver; ///< analyzed (if numUnknowns > 0)
+  SparseMatrix firstL;    ///< field 0's Laplacian (the analyzed pattern)
+  Eigen::MatrixXd firstRhs;
+};
+
+/// Step one (inputs as in blend_weights): S.W's known rows, the unknowns and the symbolic
+/// analysis. Warnings as blend_weights; fails if the analysis does.
+Report analyze_blend_weights(int numFaces,
+  const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  const std::vector<long long>& faceLabel,
+  BlendWeightSystem& S,
+  BlendSolveCounts* counts = nullptr);
+
+/// Step two (the same inputs as step one): per field, the numeric factorization and the
+/// solve; then S.W are the weights. Frees the factor and the Laplacians.
+Report solve_blend_weights(const std::vector<DualEdge>& duals,
+  const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  int numAnchors,
+  const std::vector<char>& activeFace,
+  BlendWeightSystem& S,
+  const ProgressFunction& progress = {},
+  BlendSolveCounts* counts = nullptr);
 } // namespace mdcore

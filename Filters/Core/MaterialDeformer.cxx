@@ -64,84 +64,92 @@ Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& 
 
 Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts)
 {
-  // Steps 1 and 2 are independent until deform(): step 1 runs on a second thread while this
-  // one does step 2. The progress callback is only ever called from this thread; an abort is
-  // passed on to step 1 through a flag.
-  std::atomic<bool> abortRequested{ false };
-  std::atomic<double> weightsFraction{ 0.0 };
-  double positionsFraction = 0.0;
+  // The fractions of the whole: both analyses, the weight solve, the position factorization.
+  constexpr double analysisEnd = 0.35, weightsEnd = 0.7;
   bool aborted = false;
-  const auto positionsStep = [&](double fraction)
+  const auto at = [&](double fraction)
   {
-    positionsFraction = fraction;
-    if (!aborted && progress && !progress(0.45 * weightsFraction.load() + 0.55 * positionsFraction))
-    {
-      aborted = true;
-      abortRequested = true;
-    }
+    aborted = aborted || (progress && !progress(fraction));
     return !aborted;
   };
-  const auto weightsStep = [&](double fraction)
+  // The weights' analysis on a second thread while this one analyses the positions (the
+  // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
+  // build (MDCORE_SERIAL), so a run's coverage is reproducible.
+  BlendWeightSystem weights;
+  std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
+    [&]() { return this->analyze_weights(weights, weightCounts); });
+  Report positions = this->analyze_positions();
+  while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
   {
-    weightsFraction = fraction;
-    return !abortRequested.load();
-  };
-  // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
-  const bool concurrent = thread_count() > 1;
-  std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
-    [&]() { return this->prepare_weights(weightsStep, weightCounts); });
-  const Report positions = this->prepare_positions(positionsStep);
-  if (concurrent)
-  {
-    while (weights.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
-    {
-      positionsStep(positionsFraction);
-    }
+    at(0.5 * analysisEnd);
   }
-  const Report blendReport = weights.get();
-  Report report;
-  report.warnings = blendReport.warnings;
-  if (!blendReport.ok || aborted || positions.aborted)
-  {
-    report.aborted = blendReport.aborted || aborted || positions.aborted;
-    return report.fail(report.aborted ? std::string("aborted") : blendReport.error);
-  }
+  Report report = weightAnalysis.get();
   report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
+  const auto fail = [&](const Report& failed) -> Report
+  {
+    report.aborted = aborted || failed.aborted;
+    return report.fail(report.aborted ? std::string("aborted") : failed.error);
+  };
+  if (!report.ok || !at(analysisEnd))
+  {
+    return fail(report);
+  }
   if (!positions.ok)
   {
-    return report.fail(positions.error);
+    return fail(positions);
+  }
+  const Report solved = this->solve_weights(
+    weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
+  if (!solved.ok)
+  {
+    return fail(solved);
+  }
+  const Report factored = this->factor_positions([&](double f) { return at(weightsEnd + (1.0 - weightsEnd) * f); });
+  if (!factored.ok)
+  {
+    return fail(factored);
   }
   return report;
 }
 
-Report MaterialDeformer::prepare_weights(const std::function<bool(double)>& step, BlendSolveCounts& counts)
+std::vector<Eigen::Ref<const Eigen::VectorXd>> MaterialDeformer::weight_fields() const
 {
   const DeformProblem& P = this->Problem;
-  const int m = P.num_faces(), k = P.numAnchors;
-  this->AxisW.clear();
   if (P.axisBending.empty())
   {
-    return blend_weights(m, P.duals, P.bending, P.anchorOfFace, k, P.region, P.faceLabel, this->W, step, &counts);
+    return { P.bending };
   }
-  // Anisotropic: one weight solve per axis (same graph, one symbolic analysis, other
-  // stiffness); the scales blend with the mean weights.
-  std::vector<Weights> axisW;
-  const Report r = blend_weights(m,
-    P.duals,
-    { P.axisBending[0], P.axisBending[1], P.axisBending[2] },
-    P.anchorOfFace,
-    k,
-    P.region,
-    P.faceLabel,
-    axisW,
-    step,
-    &counts);
+  return { P.axisBending[0], P.axisBending[1], P.axisBending[2] };
+}
+
+Report MaterialDeformer::analyze_weights(BlendWeightSystem& S, BlendSolveCounts& counts) const
+{
+  const DeformProblem& P = this->Problem;
+  return analyze_blend_weights(
+    P.num_faces(), P.duals, this->weight_fields(), P.anchorOfFace, P.numAnchors, P.region, P.faceLabel, S, &counts);
+}
+
+Report MaterialDeformer::solve_weights(BlendWeightSystem& S,
+  const std::function<bool(double)>& step,
+  BlendSolveCounts& counts)
+{
+  const DeformProblem& P = this->Problem;
+  this->AxisW.clear();
+  const Report r =
+    solve_blend_weights(P.duals, this->weight_fields(), P.anchorOfFace, P.numAnchors, P.region, S, step, &counts);
   if (!r.ok)
   {
     return r;
   }
-  this->W = (axisW[0] + axisW[1] + axisW[2]) / 3.0;
-  this->AxisW = std::move(axisW);
+  if (P.axisBending.empty())
+  {
+    this->W = std::move(S.W[0]);
+    return r;
+  }
+  // Anisotropic: one weight solve per axis (same graph, one symbolic analysis, other
+  // stiffness); the scales blend with the mean weights.
+  this->W = (S.W[0] + S.W[1] + S.W[2]) / 3.0;
+  this->AxisW = std::move(S.W);
   return r;
 }
 

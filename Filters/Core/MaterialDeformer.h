@@ -124,18 +124,25 @@ public:
   SparseMatrix positionMatrix() const;
 
 private:
-  /// Steps 1 and 2 of prepare(), concurrently when there is a second core; the outcome is that
-  /// of running step 1, then step 2.
+  /// Steps 1 and 2 of prepare(): first both systems' analyses (assembly, ordering, symbolic
+  /// analysis; mostly serial work), side by side when there is a second core; then the numeric
+  /// work of step 1 and of step 2, one after the other, each on all threads, so that one
+  /// numeric factorization's workspace is alive at a time. The outcome is that of running step
+  /// 1, then step 2.
   Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
-  /// Step 1 (docs/method.md, Step 1): W, and AxisW with anisotropic bending. step(fraction of
-  /// this step) returns false to abort.
-  Report prepare_weights(const std::function<bool(double)>& step, BlendSolveCounts& counts);
+  /// Step 1 (docs/method.md, Step 1), first half: the weight system's unknowns and analysis.
+  Report analyze_weights(BlendWeightSystem& S, BlendSolveCounts& counts) const;
+  /// Step 1, second half: W, and AxisW with anisotropic bending. step(fraction of this half)
+  /// returns false to abort.
+  Report solve_weights(BlendWeightSystem& S, const std::function<bool(double)>& step, BlendSolveCounts& counts);
+  /// The stiffness fields of the weight solve: the bending, or the three axes' bendings.
+  std::vector<Eigen::Ref<const Eigen::VectorXd>> weight_fields() const;
   /// EnergyWeight and AxisEnergyWeight from W and AxisW.
   void gather_energy_weights();
 
-  /// Step 2 of prepare() (docs/method.md, Step 2): point roles, normal matrix, factorization.
-  /// step(fraction of this step) returns false to abort. Its steps, in order:
-  Report prepare_positions(const std::function<bool(double)>& step);
+  /// Step 2 of prepare() (docs/method.md, Step 2), first half: point roles and the normal
+  /// matrix (PositionMatrix), analyzed by Solver. Its steps, in order:
+  Report analyze_positions();
   /// Degenerate and EnergyFace; warns of degenerate faces in the region.
   void find_energy_faces(Report& report);
   /// PointFix from the faces' use of each point: Free inside the region, Rest on its boundary,
@@ -149,9 +156,12 @@ private:
   /// Gauges for the energy's components without a fixed point (one Dirichlet point each);
   /// components with no anchor either keep their rest positions, with a warning.
   void fix_gauges(const std::vector<std::vector<int>>& anchorPoints, Report& report);
-  /// Unknown, FreePoint, FixedPoint, LFixed, Gradient, EnergyUnknown and the factored Solver;
-  /// false (report failed, or aborted) if the factorization fails or step says to abort.
-  bool factor_position_system(const std::function<bool(double)>& step, Report& report);
+  /// Unknown, FreePoint, FixedPoint, LFixed, Gradient, EnergyUnknown, PositionMatrix and its
+  /// analysis in Solver; false (report failed) if the analysis fails.
+  bool assemble_position_system(Report& report);
+  /// Step 2, second half: the numeric factorization of PositionMatrix (then freed) and the
+  /// statistics; step(fraction) returns false to abort.
+  Report factor_positions(const std::function<bool(double)>& step);
   /// solve_positions with logOf(faces, count, rx, ry, rz, logScale): the log transforms of
   /// faces[0, count) (rotation vector components and log scale).
   /// Buffers of one solve: the right-hand side (then the solution) in unknown order, and the
@@ -217,6 +227,7 @@ private:
   std::vector<Gauge> Gauges;
   std::vector<Attachment> Carried; ///< free points on degenerate faces only, each with its face
   SparseSPDSolver Solver;
+  SparseMatrix PositionMatrix;            ///< between analyze_positions() and factor_positions()
   SolveScratch Scratch;                   ///< deform() and solve_positions()
   std::vector<SolveScratch> BatchScratch; ///< deform_batch(), one per concurrent solve
 };

@@ -1,4 +1,5 @@
 #include "Ordering.h"
+#include "Parallel.h"
 
 #include <Eigen/OrderingMethods>
 
@@ -204,21 +205,25 @@ Symbolic fill_reducing_analysis(const SparseMatrix& A)
   const Graph G = symmetric_graph(A);
   std::vector<int> amdOrder;
   double amdFlops = -1.0;
-  if (n < NestedDissectionOnlyThreshold)
+  const auto orderByMinimumDegree = [&]
   {
     amdOrder.resize(static_cast<size_t>(n));
     amdFlops = minimum_degree(n, G.start.data(), G.adjacent.data(), amdOrder.data());
-    if (n < NestedDissectionThreshold)
-    {
-      return symbolic_analysis(G, std::move(amdOrder));
-    }
-  }
-  Symbolic nd = symbolic_analysis(G, nested_dissection(G, NestedDissectionLeafSize));
-  if (amdOrder.empty())
+  };
+  if (n < NestedDissectionThreshold)
   {
+    orderByMinimumDegree();
+    return symbolic_analysis(G, std::move(amdOrder));
+  }
+  Symbolic nd;
+  const auto orderByDissection = [&] { nd = symbolic_analysis(G, nested_dissection(G, NestedDissectionLeafSize)); };
+  if (n >= NestedDissectionOnlyThreshold)
+  {
+    orderByDissection();
     return nd;
   }
-  if (amdFlops < 0.0) // Eigen's AMD: no operation count, so analyze it too
+  parallel_invoke(orderByMinimumDegree, orderByDissection); // the two candidates are independent
+  if (amdFlops < 0.0)                                       // Eigen's AMD: no operation count, so analyze it too
   {
     Symbolic amd = symbolic_analysis(G, std::move(amdOrder));
     return amd.flops < nd.flops ? amd : nd;

@@ -199,16 +199,27 @@ int thinnest_face(const DeformProblem& P, const std::vector<int>& energyFace, do
   }
   return thinFace;
 }
+
+/// The position system's failure `why`, naming the thinnest energy face if it is a needle
+/// (height / longest edge below 1e-6), the usual cause.
+std::string position_system_error(const DeformProblem& P, const std::vector<int>& energyFace, const std::string& why)
+{
+  double thinnest = INFINITY;
+  const int thinFace = thinnest_face(P, energyFace, thinnest);
+  return "position system: " + why +
+         (thinFace >= 0 && thinnest < 1e-6
+             ? cat("; the thinnest face is cell ",
+                 P.face_label(thinFace),
+                 " (height / longest edge ",
+                 thinnest,
+                 "): needle faces make the system too ill-conditioned, collapse or remove them")
+             : std::string());
+}
 } // namespace
 
-Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& step)
+Report MaterialDeformer::analyze_positions()
 {
   Report report;
-  const auto aborted = [&]
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  };
   this->find_energy_faces(report);
   this->assign_point_roles();
   const std::vector<std::vector<int>> anchorPoints = anchor_point_sets(this->Problem);
@@ -216,15 +227,20 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
   this->pin_points(anchorPoints, report);
   this->carry_degenerate_only_points(report);
   this->fix_gauges(anchorPoints, report);
-  if (!step(0.3))
-  {
-    return aborted();
-  }
-  if (!this->factor_position_system(step, report))
-  {
-    return report;
-  }
+  this->assemble_position_system(report);
+  return report;
+}
+
+Report MaterialDeformer::factor_positions(const std::function<bool(double)>& step)
+{
+  Report report;
   const DeformProblem& P = this->Problem;
+  const SparseMatrix L = std::move(this->PositionMatrix);
+  this->PositionMatrix = SparseMatrix();
+  if (L.rows() > 0 && !this->Solver.factorizeNumeric(L))
+  {
+    return report.fail(position_system_error(P, this->EnergyFace, this->Solver.error()));
+  }
   this->Stats.freePoints = static_cast<Eigen::Index>(this->FreePoint.size());
   this->Stats.freeFaces = 0;
   for (int f = 0; f < P.num_faces(); ++f)
@@ -234,7 +250,8 @@ Report MaterialDeformer::prepare_positions(const std::function<bool(double)>& st
   this->Stats.factorNonZeros = this->Solver.factorNonZeros();
   if (!step(1.0))
   {
-    return aborted();
+    report.aborted = true;
+    return report.fail("aborted");
   }
   return report;
 }
@@ -474,7 +491,7 @@ void MaterialDeformer::fix_gauges(const std::vector<std::vector<int>>& anchorPoi
   }
 }
 
-bool MaterialDeformer::factor_position_system(const std::function<bool(double)>& step, Report& report)
+bool MaterialDeformer::assemble_position_system(Report& report)
 {
   const DeformProblem& P = this->Problem;
   const int n = P.num_points();
@@ -513,26 +530,12 @@ bool MaterialDeformer::factor_position_system(const std::function<bool(double)>&
   {
     return true;
   }
-  if (!step(0.5))
+  if (this->Solver.analyzePattern(L))
   {
-    report.aborted = true;
-    report.fail("aborted");
-    return false;
-  }
-  if (this->Solver.factorize(L))
-  {
+    this->PositionMatrix = std::move(L);
     return true;
   }
-  double thinnest = INFINITY;
-  const int thinFace = thinnest_face(P, this->EnergyFace, thinnest);
-  report.fail("position system: " + this->Solver.error() +
-              (thinFace >= 0 && thinnest < 1e-6
-                  ? cat("; the thinnest face is cell ",
-                      P.face_label(thinFace),
-                      " (height / longest edge ",
-                      thinnest,
-                      "): needle faces make the system too ill-conditioned, collapse or remove them")
-                  : std::string()));
+  report.fail(position_system_error(P, this->EnergyFace, this->Solver.error()));
   return false;
 }
 

@@ -2,6 +2,7 @@
 // the same bits on every run, and across thread counts agreement to 1e-12 relative (prepare,
 // the blend weights, an update, a drag of each search).
 #include "DragSolver.h"
+#include "Ordering.h"
 #include "Parallel.h"
 #include "TestHelpers.h"
 
@@ -153,6 +154,63 @@ TEST(Parallel, EnvironmentOverridesTheThreadCount)
   unsetenv("MDCORE_NUM_THREADS");
   EXPECT_EQ(fromEnvironment, threading_available() ? 3 : 1);
   EXPECT_EQ(fromInvalid, 1);
+}
+
+// Nested dissection dissects large halves concurrently; the order must not depend on that.
+// Two components (a 180 x 180 grid and a 120 x 150 one), so both kinds of split are large
+// enough for tasks of their own, several levels deep.
+TEST(Parallel, NestedDissectionOrderIsTheSameAtEveryThreadCount)
+{
+  ordering::Graph G;
+  std::vector<std::vector<int>> adjacency;
+  const auto add_grid = [&](int rows, int cols)
+  {
+    const int first = static_cast<int>(adjacency.size());
+    adjacency.resize(static_cast<size_t>(first + rows * cols));
+    const auto link = [&](int a, int b)
+    {
+      adjacency[static_cast<size_t>(a)].push_back(b);
+      adjacency[static_cast<size_t>(b)].push_back(a);
+    };
+    for (int r = 0; r < rows; ++r)
+    {
+      for (int c = 0; c < cols; ++c)
+      {
+        const int v = first + r * cols + c;
+        if (c + 1 < cols)
+        {
+          link(v, v + 1);
+        }
+        if (r + 1 < rows)
+        {
+          link(v, v + cols);
+        }
+      }
+    }
+  };
+  add_grid(180, 180);
+  add_grid(120, 150);
+  G.n = static_cast<int>(adjacency.size());
+  G.start.push_back(0);
+  for (const auto& list : adjacency)
+  {
+    G.adjacent.insert(G.adjacent.end(), list.begin(), list.end());
+    G.start.push_back(static_cast<int>(G.adjacent.size()));
+  }
+  std::vector<int> serial;
+  {
+    ThreadCount count(1);
+    serial = ordering::nested_dissection(G, ordering::NestedDissectionLeafSize);
+  }
+  for (int threads : { 2, 3 })
+  {
+    ThreadCount count(threads);
+    for (int run = 0; run < 2; ++run)
+    {
+      EXPECT_EQ(ordering::nested_dissection(G, ordering::NestedDissectionLeafSize), serial)
+        << threads << " threads, run " << run;
+    }
+  }
 }
 
 TEST(Parallel, PrepareAndUpdateAreBitwiseRepeatableAndAgreeAcrossThreadCounts)
