@@ -183,7 +183,8 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
   const Points& X,
   const bool need[4],
   const Eigen::Vector4d& sqrtWeight,
-  double* residual)
+  double* residual,
+  std::vector<Eigen::Vector3d>& normal) const
 {
   // Only the terms asked for are computed; sums run in a fixed order (deterministic).
   Eigen::Vector4d terms = Eigen::Vector4d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -193,7 +194,7 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
   {
     for (size_t s = 0; s < numFaces; ++s)
     {
-      this->Normal[s] = face_normal(X, F, this->Face[s]);
+      normal[s] = face_normal(X, F, this->Face[s]);
     }
   }
   if (need[DragArea])
@@ -201,7 +202,7 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
     double sum = 0.0;
     for (size_t s = 0; s < numFaces; ++s)
     {
-      const double r = this->Shear[s] * (this->RestArea[s] - 0.5 * this->Normal[s].norm());
+      const double r = this->Shear[s] * (this->RestArea[s] - 0.5 * normal[s].norm());
       sum += r * r;
       if (residual)
       {
@@ -249,7 +250,7 @@ Eigen::Vector4d DragSolver::evaluate_terms(const DeformProblem& P,
     {
       const DualEdge& de = duals[this->AngleEdge[i]];
       const Eigen::Vector3d edge = (X.row(de.point[1]) - X.row(de.point[0])).transpose();
-      const double alpha = dihedral(this->Normal[this->Slot[de.face[0]]], this->Normal[this->Slot[de.face[1]]], edge);
+      const double alpha = dihedral(normal[this->Slot[de.face[0]]], normal[this->Slot[de.face[1]]], edge);
       // A change of the angle, not of its representative: wrapped into [-pi, pi] (both angles
       // are in [-pi, pi], so one turn at most).
       double change = this->RestAngle[i] - alpha;
@@ -276,7 +277,7 @@ Eigen::Vector4d DragSolver::terms(const MaterialDeformer& deformer, const Points
     this->precompute(deformer);
   }
   const bool all[4] = { true, true, true, true };
-  return this->evaluate_terms(deformer.problem(), X, all, Eigen::Vector4d::Ones(), nullptr);
+  return this->evaluate_terms(deformer.problem(), X, all, Eigen::Vector4d::Ones(), nullptr, this->Normal);
 }
 
 Report DragSolver::solve(MaterialDeformer& deformer,
@@ -316,19 +317,24 @@ Report DragSolver::solve(MaterialDeformer& deformer,
     this->Work[d].angleDegrees = angle * (180.0 / M_PI);
     deformer.deform(this->Work, this->Current, axes); // inputs validated above: cannot fail
     ++evaluations;
-    return weighted_energy(this->evaluate_terms(P, this->Current, need, sqrtW, residual), w, need);
+    return weighted_energy(this->evaluate_terms(P, this->Current, need, sqrtW, residual, this->Normal), w, need);
   };
   const auto keepCurrent = [&] { std::swap(this->Current, this->Best); }; // Best: the best deformation so far
 
   drag_steps::AngleRecord record([&](double angle) { return evaluate(axis, angle, nullptr); }, keepCurrent);
-  // The grid and brute-force samples are independent: with several threads, deform_batch solves
-  // thread_count() of them at a time, each into its own buffer (the same positions as one by
-  // one); the functional is evaluated after, in sample order.
+  // The grid and brute-force samples are independent: with several threads, deform_batch
+  // solves them concurrently, each into its own buffer (the same positions as one by one), and
+  // each sample's functional is evaluated on the task that solved it. The batches hold as many
+  // samples as fit in BatchBytes (at least one per thread), so that a small mesh's grid is one
+  // batch and a large mesh's buffers stay bounded.
   const int threads = thread_count();
   if (threads > 1)
   {
+    constexpr double BatchBytes = 64.0 * 1024 * 1024;
+    const double bytesPerSample = 3.0 * sizeof(double) * 3.0 * static_cast<double>(P.rest.rows()); // positions, scratch
+    const int batchSize = static_cast<int>(std::clamp(BatchBytes / bytesPerSample, double(threads), 1024.0));
     record.set_batch(
-      threads,
+      batchSize,
       [&](const std::vector<double>& angles, std::vector<double>& energies)
       {
         std::vector<std::vector<AnchorTransform>> sets(angles.size(), this->Work);
@@ -337,12 +343,17 @@ Report DragSolver::solve(MaterialDeformer& deformer,
           sets[i][d].axis = axis;
           sets[i][d].angleDegrees = angles[i] * (180.0 / M_PI);
         }
-        deformer.deform_batch(sets, this->Batch, axes); // inputs validated above: cannot fail
+        this->BatchNormal.resize(std::max(this->BatchNormal.size(), angles.size()), this->Normal);
+        deformer.deform_batch(sets,
+          this->Batch,
+          axes,
+          [&](int i)
+          {
+            const size_t s = static_cast<size_t>(i);
+            energies[s] = weighted_energy(
+              this->evaluate_terms(P, this->Batch[s], need, sqrtW, nullptr, this->BatchNormal[s]), w, need);
+          }); // inputs validated above: cannot fail
         evaluations += static_cast<int>(angles.size());
-        for (size_t i = 0; i < angles.size(); ++i)
-        {
-          energies[i] = weighted_energy(this->evaluate_terms(P, this->Batch[i], need, sqrtW, nullptr), w, need);
-        }
       },
       [&](int i) { std::swap(this->Batch[static_cast<size_t>(i)], this->Best); });
   }
@@ -355,7 +366,7 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   if (options.axisMode == RotationAxisMode::Free && options.maxFreeEvaluations > 0)
   {
     Eigen::VectorXd residual(this->residual_size(need));
-    this->evaluate_terms(P, this->Best, need, sqrtW, residual.data()); // no solve: Best is there
+    this->evaluate_terms(P, this->Best, need, sqrtW, residual.data(), this->Normal); // no solve: Best is there
     drag_steps::RotationSearch search(rotation, energy, std::move(residual));
     const auto residualEnergy = [&](const Eigen::Vector3d& r, Eigen::VectorXd& out)
     {
@@ -378,7 +389,7 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   result.energy = energy;
   result.evaluations = evaluations;
   std::swap(result.positions, this->Best);
-  result.terms = this->evaluate_terms(P, result.positions, need, sqrtW, nullptr);
+  result.terms = this->evaluate_terms(P, result.positions, need, sqrtW, nullptr, this->Normal);
   if (!std::isfinite(energy))
   {
     report.warnings.push_back("drag: every evaluated deformation was non-finite");

@@ -123,12 +123,14 @@ public:
 private:
   void precompute(const MaterialDeformer& deformer);
   /// Terms where need[t]; residual (if not null) gets the √w-scaled residuals of the needed
-  /// terms, in the order area faces, volume, shape faces, angle edges.
+  /// terms, in the order area faces, volume, shape faces, angle edges. normal: a buffer for
+  /// the face normals (several evaluations may run at once, each with its own).
   Eigen::Vector4d evaluate_terms(const DeformProblem& P,
     const Points& X,
     const bool need[4],
     const Eigen::Vector4d& sqrtWeight,
-    double* residual);
+    double* residual,
+    std::vector<Eigen::Vector3d>& normal) const;
   Eigen::Index residual_size(const bool need[4]) const;
 
   std::uint64_t Preparation = 0;
@@ -147,7 +149,8 @@ private:
   std::vector<Eigen::Vector3d> Normal; ///< per Face entry, unnormalised
   std::vector<AnchorTransform> Work;
   Points Current, Best;
-  std::vector<Points> Batch; ///< concurrently evaluated samples (see solve)
+  std::vector<Points> Batch;                             ///< concurrently evaluated samples (see solve)
+  std::vector<std::vector<Eigen::Vector3d>> BatchNormal; ///< their normal buffers
 };
 
 /// One-shot drag with a temporary DragSolver (no cache across calls).

@@ -412,7 +412,8 @@ Report MaterialDeformer::deform(const std::vector<AnchorTransform>& transforms,
 
 Report MaterialDeformer::deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
   std::vector<Points>& out,
-  const Eigen::Matrix3d& axes)
+  const Eigen::Matrix3d& axes,
+  const std::function<void(int)>& then)
 {
   const int count = static_cast<int>(transforms.size());
   std::vector<std::vector<LogTransform>> anchorLog(static_cast<size_t>(count));
@@ -430,8 +431,15 @@ Report MaterialDeformer::deform_batch(const std::vector<std::vector<AnchorTransf
     this->BatchScratch.resize(static_cast<size_t>(count));
   }
   // Each solve reads the shared factorization and writes only out[i] and its own scratch.
-  parallel_tasks(
-    count, [&](int i) { this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]); });
+  parallel_tasks(count,
+    [&](int i)
+    {
+      this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]);
+      if (then)
+      {
+        then(i);
+      }
+    });
   this->Stats.solves += count;
   for (int i = 0; i < count; ++i)
   {

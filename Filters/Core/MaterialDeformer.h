@@ -79,11 +79,14 @@ public:
 
   /// deform() for several sets of transforms (transforms[i] gives out[i]), concurrently on
   /// thread_count() threads (Parallel.h), each with its own scratch: out[i] is what deform()
-  /// would give. statistics().solves grows by the count of solves. Returns the first failure
-  /// in index order (invalid transforms: nothing is solved).
+  /// would give. then(i), if given, runs on the task that solved out[i], right after (for
+  /// work on each result that should run concurrently too). statistics().solves grows by the
+  /// count of solves. Returns the first failure in index order (invalid transforms: nothing is
+  /// solved).
   Report deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
     std::vector<Points>& out,
-    const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity(),
+    const std::function<void(int)>& then = {});
 
   /// Like deform, from already blended per-face transforms (#F log transforms) and explicit
   /// targets for the pinned anchors' transforms; the core of deform() and of drag solves.

@@ -79,11 +79,15 @@ void SupernodalFactor::split_tree()
   TreeSplit& T = this->split;
   T = TreeSplit();
   const int ns = static_cast<int>(this->super.size()) - 1;
-  // Too small to be worth tasks: one thread does it all.
-  if (!threading_available() || this->size < 20000)
+  // Too small to be worth tasks: one thread does it all. Small factors (a drag's solves on a
+  // mesh of some 10k faces, each a fraction of a millisecond) are cut into fewer, larger
+  // subtrees than large ones, so that a task stays well above its cost of some microseconds.
+  constexpr int MinimumSplitSize = 4000, FineSplitSize = 20000;
+  if (!threading_available() || this->size < MinimumSplitSize)
   {
     return;
   }
+  const double pieces = this->size < FineSplitSize ? 8.0 : 32.0;
   std::vector<double> work(static_cast<size_t>(ns));
   std::vector<int> firstOf(static_cast<size_t>(ns));
   std::vector<int> childHead(static_cast<size_t>(ns), -1), childNext(static_cast<size_t>(ns), -1);
@@ -123,7 +127,7 @@ void SupernodalFactor::split_tree()
     }
   }
   // Split the heaviest candidate (ties: the lower index) into its children until none is
-  // heavier than total / 32.
+  // heavier than total / pieces.
   std::vector<int> candidates = roots;
   for (int step = 0; step < 4096 && !candidates.empty(); ++step)
   {
@@ -136,7 +140,7 @@ void SupernodalFactor::split_tree()
       }
     }
     const int J = candidates[heaviest];
-    if (work[J] <= total / 32.0 || childHead[J] < 0)
+    if (work[J] <= total / pieces || childHead[J] < 0)
     {
       break;
     }
