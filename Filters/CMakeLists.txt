@@ -23,3 +23,8 @@ vtk_module_add_module(MaterialDeform::Filters
     vtkMaterialDeformParallelMesh.h
     vtkPaintStiffnessHelpers.h)
 vtk_module_link(MaterialDeform::Filters PRIVATE MaterialDeformCore)
+# The distributed solve (Filters/Core/DistributedSolver.h) takes the controller's MPI_Comm.
+if (MATERIALDEFORM_HAVE_MUMPS)
+  vtk_module_link(MaterialDeform::Filters PRIVATE VTK::ParallelMPI)
+  vtk_module_definitions(MaterialDeform::Filters PRIVATE MATERIALDEFORM_HAVE_MUMPS)
+endif ()

@@ -172,6 +172,25 @@ int vtkMaterialDeform::GetFactorizationCount() const
   return this->Internal->deformer.statistics().factorizations;
 }
 
+bool vtkMaterialDeform::UseDistributedSolver()
+{
+  if (this->ParallelSolver != PARALLEL_DISTRIBUTED)
+  {
+    return false;
+  }
+  if (mdparallel::DistributedComm(this->Controller))
+  {
+    return true;
+  }
+  if (!this->WarnedNoDistributed)
+  {
+    this->WarnedNoDistributed = true;
+    vtkWarningMacro("ParallelSolver is Distributed, but this build has no MUMPS (or the controller is not MPI's): "
+                    "rank 0 gathers the mesh and solves it alone (Gather).");
+  }
+  return false;
+}
+
 int vtkMaterialDeform::GetNumberOfAnchors() const
 {
   return this->Internal->numAnchors;
@@ -247,6 +266,9 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
       arrays.emplace_back(key.anchorArray, vtkDataObject::FIELD_ASSOCIATION_CELLS);
     }
     mdparallel::DeformSteps steps;
+    steps.distributed = this->UseDistributedSolver();
+    key.parallelSolver = steps.distributed ? PARALLEL_DISTRIBUTED : PARALLEL_GATHER;
+    this->ParallelSolverInUse = key.parallelSolver;
     steps.prepare = [this](vtkPolyData* mesh, vtkSelection* s, vtkInformationVector** in)
     { return this->Prepare(mesh, s, in); };
     steps.deform = [this](vtkPolyData* mesh, vtkPolyData* out) { return this->Deform(mesh, out); };
@@ -268,6 +290,7 @@ int vtkMaterialDeform::RequestData(vtkInformation*,
     }
     return result;
   }
+  this->ParallelSolverInUse = PARALLEL_GATHER;
   if (!I.valid || !(key == I.key))
   {
     I.valid = false;
@@ -633,4 +656,6 @@ void vtkMaterialDeform::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FactorizationCount: " << this->GetFactorizationCount() << "\n";
   os << indent << "NumberOfAnchors: " << this->GetNumberOfAnchors() << "\n";
   os << indent << "Controller: " << this->Controller << "\n";
+  os << indent << "ParallelSolver: " << (this->ParallelSolver == PARALLEL_DISTRIBUTED ? "Distributed" : "Gather")
+     << "\n";
 }

@@ -318,6 +318,29 @@ public:
 
   ///@{
   /**
+   * How a parallel run (more than one process) solves: PARALLEL_GATHER (default) factors and
+   * solves the whole mesh on rank 0; PARALLEL_DISTRIBUTED spreads the factors and the solves
+   * over every rank with MUMPS (Filters/Core/DistributedSolver.h; the mesh and the right-hand
+   * sides stay on rank 0). Same results to rounding. A build without MUMPS warns once and
+   * gathers. Part of the cache key: changing it refactors. Ignored on one process.
+   */
+  enum ParallelSolvers
+  {
+    PARALLEL_GATHER = 0,
+    PARALLEL_DISTRIBUTED = 1
+  };
+  vtkSetClampMacro(ParallelSolver, int, PARALLEL_GATHER, PARALLEL_DISTRIBUTED);
+  vtkGetMacro(ParallelSolver, int);
+  ///@}
+
+  /**
+   * The last execution's solve: PARALLEL_DISTRIBUTED if it used MUMPS over the ranks, else
+   * PARALLEL_GATHER (one process, Gather, or a build without MUMPS); for tests.
+   */
+  vtkGetMacro(ParallelSolverInUse, int);
+
+  ///@{
+  /**
    * The controller of a parallel run (pvbatch or pvserver under MPI); default: the global
    * controller. With more than one process the solve is global: rank 0 gathers every rank's
    * piece, prepares and solves the whole mesh, and each rank's output is its own piece with
@@ -403,8 +426,14 @@ protected:
   std::vector<double> EffectiveScales;             // 1 per anchor
 
   vtkMultiProcessController* Controller = nullptr;
+  int ParallelSolver = PARALLEL_GATHER;
+  int ParallelSolverInUse = PARALLEL_GATHER;
+  bool WarnedNoDistributed = false;
 
 private:
+  /// ParallelSolver is Distributed and this build and controller can do it; warns once if not.
+  bool UseDistributedSolver();
+
   // Prepare's steps, in order; each returns false after a vtkErrorMacro.
   bool TriangulateInput(vtkPolyData* input);
   void InitializeProblem(vtkPolyData* input, mdcore::DeformProblem& problem);

@@ -32,11 +32,21 @@ struct vtkMaterialDeform::Internals
     std::vector<int> pinned;
     double merge = -1.0; // MergeTolerance, or -1 with MergePoints off
     int freeComponents = 0;
+    int parallelSolver = 0; // the factors' kind (Gather: rank 0's, Distributed: MUMPS's)
 
     auto tie() const
     {
-      return std::tie(
-        arrays, selection, selectionTime, region, regionTime, anchorArray, arrayChoices, pinned, merge, freeComponents);
+      return std::tie(arrays,
+        selection,
+        selectionTime,
+        region,
+        regionTime,
+        anchorArray,
+        arrayChoices,
+        pinned,
+        merge,
+        freeComponents,
+        parallelSolver);
     }
     bool operator==(const Key& o) const { return this->tie() == o.tie(); }
   };

@@ -33,7 +33,14 @@ struct DeformSteps
   std::function<bool(vtkPolyData*, vtkSelection*, vtkInformationVector**)> prepare;
   std::function<bool(vtkPolyData*, vtkPolyData*)> deform;
   std::function<bool()> aborted; ///< GetAbortOutput() after a failed prepare
+  /// ParallelSolver Distributed: rank 0's serial steps solve with MUMPS over every rank
+  /// (rank 0's value counts).
+  bool distributed = false;
 };
+
+/// The controller's MPI_Comm (its address, for mdcore::DistributedSession) if this build has
+/// MUMPS and the controller runs more than one MPI process; else nullptr.
+void* DistributedComm(vtkMultiProcessController* controller);
 
 /// The parallel state of one vtkMaterialDeform: the global mesh (rank 0) between executions.
 class DeformState
@@ -69,6 +76,7 @@ private:
 
   Assembly Mesh;
   vtkSmartPointer<vtkSelection> Selection, Region;
+  void* Comm = nullptr; ///< this execution's DistributedComm, or nullptr (Gather)
 };
 
 /// vtkLearnStiffness's temporal-sequence state (CurrentTimeIndex, InSequence,

@@ -7,6 +7,7 @@
 // Collectives of one execution, in order (G: inside GatherMesh, S: inside ScatterResult):
 // | step | collective           | who sends  | who receives | what data                                              |
 // |------|----------------------|------------|--------------|--------------------------------------------------------|
+// | 0    | Broadcast            | rank 0     | every rank   | 1 int: ParallelSolver is Distributed (MUMPS)           |
 // | 1    | AllReduce (MAX)      | every rank | every rank   | 1 int: this rank's cache key changed                   |
 // |      | steps 2-8 only if step 1 gave 1 (re-prepare)                                                              |
 // | 2 G  | AllReduce (MIN)      | every rank | every rank   | 1 int: the piece has point GlobalIds, or no points     |
@@ -18,6 +19,10 @@
 // |      |                      |            |              | ids, the arrays the filter reads, the selection flags, |
 // |      |                      |            |              | ghost flags, and a status int                          |
 // | 7 G  | Broadcast            | rank 0     | every rank   | 1 int: the global mesh was assembled                   |
+// | D    | MPI_Bcast + MUMPS    | rank 0     | every rank   | Distributed only, after step 7 if the mesh was         |
+// |      |                      |            |              | assembled and before step 9: rank 0's MUMPS calls, each |
+// |      |                      |            |              | announced by an op code (DistributedSolver.h), ended by |
+// |      |                      |            |              | `end` on every path                                    |
 // | 8    | Broadcast            | rank 0     | every rank   | 2 ints: status (1 prepared, 0 failed, 2 aborted) and   |
 // |      |                      |            |              | number of anchors; a status other than 1 ends here     |
 // | 9 S  | Broadcast            | rank 0     | every rank   | vtkMultiProcessStream: deform ok, field count, each    |
@@ -28,6 +33,8 @@
 #include "vtkMaterialDeformParallel.h"
 
 #include "vtkMaterialDeformAdapter.h"
+
+#include "DistributedSolver.h"
 
 #include "vtkCellData.h"
 #include "vtkCommunicator.h"
@@ -42,6 +49,10 @@
 #include "vtkSelection.h"
 #include "vtkSelectionNode.h"
 #include "vtkUnsignedCharArray.h"
+#ifdef MATERIALDEFORM_HAVE_MUMPS
+#include "vtkMPI.h"
+#include "vtkMPICommunicator.h"
+#endif
 
 namespace mdparallel
 {
@@ -120,7 +131,38 @@ vtkSmartPointer<vtkSelection> GlobalSelection(vtkPolyData* mesh, const std::stri
   }
   return selection;
 }
+
+/// Rank 0 runs serial (its MUMPS calls inside a session), the other ranks serve them; without
+/// comm only rank 0 runs serial. Returns serial's result on rank 0, true elsewhere.
+bool RunOnRankZero(int rank, void* comm, const std::function<bool()>& serial)
+{
+  if (!comm)
+  {
+    return rank == 0 ? serial() : true;
+  }
+  if (rank != 0)
+  {
+    mdcore::distributed_serve(comm);
+    return true;
+  }
+  mdcore::DistributedSession session(comm); // its end releases the other ranks on every path
+  return serial();
+}
 } // namespace
+
+void* DistributedComm(vtkMultiProcessController* controller)
+{
+#ifdef MATERIALDEFORM_HAVE_MUMPS
+  auto* communicator = controller ? vtkMPICommunicator::SafeDownCast(controller->GetCommunicator()) : nullptr;
+  if (communicator && communicator->GetNumberOfProcesses() > 1 && communicator->GetMPIComm())
+  {
+    return communicator->GetMPIComm()->GetHandle();
+  }
+#else
+  (void)controller;
+#endif
+  return nullptr;
+}
 
 int DeformState::Prepare(vtkObject* self,
   vtkMultiProcessController* controller,
@@ -147,13 +189,17 @@ int DeformState::Prepare(vtkObject* self,
   addAll(selection, "S");
   addAll(region, "R");
   int status = GatherMesh(self, controller, piece, withFlags, true, this->Mesh) ? 1 : 0;
-  if (rank == 0 && status)
+  if (status) // the same on every rank (GatherMesh's last broadcast)
   {
-    this->Selection = selection ? GlobalSelection(this->Mesh.mesh, std::string(FlagPrefix) + "S") : nullptr;
-    this->Region = region ? GlobalSelection(this->Mesh.mesh, std::string(FlagPrefix) + "R") : nullptr;
-    auto in0 = Holding(this->Mesh.mesh), in1 = Holding(this->Selection), in2 = Holding(this->Region);
-    vtkInformationVector* inputs[3] = { in0, in1, in2 };
-    if (!steps.prepare(this->Mesh.mesh, this->Selection, inputs))
+    const auto serial = [&]()
+    {
+      this->Selection = selection ? GlobalSelection(this->Mesh.mesh, std::string(FlagPrefix) + "S") : nullptr;
+      this->Region = region ? GlobalSelection(this->Mesh.mesh, std::string(FlagPrefix) + "R") : nullptr;
+      auto in0 = Holding(this->Mesh.mesh), in1 = Holding(this->Selection), in2 = Holding(this->Region);
+      vtkInformationVector* inputs[3] = { in0, in1, in2 };
+      return steps.prepare(this->Mesh.mesh, this->Selection, inputs);
+    };
+    if (!RunOnRankZero(rank, this->Comm, serial))
     {
       status = steps.aborted() ? 2 : 0;
     }
@@ -177,6 +223,10 @@ int DeformState::Execute(vtkObject* self,
   int& numAnchors)
 {
   const int rank = controller->GetLocalProcessId();
+  // ---- rank 0's choice of solver (a rank that disagreed would wait in another collective)
+  int distributed = steps.distributed ? 1 : 0;
+  controller->Broadcast(&distributed, 1, 0);
+  this->Comm = distributed ? DistributedComm(controller) : nullptr;
   // ---- the cache decision is collective: re-prepare if any rank's key changed
   int mine = changed ? 1 : 0, any = 0;
   controller->AllReduce(&mine, &any, 1, vtkCommunicator::MAX_OP);
@@ -204,10 +254,9 @@ int DeformState::Execute(vtkObject* self,
   // ---- blend + back-substitution on rank 0, then each rank's points and cell fields
   vtkNew<vtkPolyData> globalOut;
   bool ok = true;
-  if (rank == 0)
   {
     vtkLogScopeF(TRACE, "parallel: deform on rank 0");
-    ok = steps.deform(this->Mesh.mesh, globalOut);
+    ok = RunOnRankZero(rank, this->Comm, [&]() { return steps.deform(this->Mesh.mesh, globalOut); });
   }
   output->ShallowCopy(input);
   if (!ScatterResult(controller, this->Mesh, globalOut, ok, true, output))

@@ -162,6 +162,19 @@
         <IntRangeDomain name="range" min="2"/>
         <Documentation>Samples of the coarse bracket of BinarySearch and Parabolic over AngleRange.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ParallelSolver" command="SetParallelSolver" number_of_elements="1"
+          default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Gather"/>
+          <Entry value="1" text="Distributed"/>
+        </EnumerationDomain>
+        <Documentation>
+          Under MPI (pvbatch, pvserver on more than one rank): Gather factors and solves the whole mesh on rank 0;
+          Distributed spreads the factors and the solves over every rank with MUMPS (the mesh is still gathered on
+          rank 0). Same results. Without MUMPS in the build Distributed warns once and gathers. Changing it
+          refactors.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="DragAnchorCentroid" command="GetDragAnchorCentroid" information_only="1"
           number_of_elements="3" default_values="0 0 0">
         <SimpleDoubleInformationHelper/>
@@ -307,6 +320,11 @@
         <SimpleIntInformationHelper/>
         <Documentation>How many times the two systems were factored (cache misses); read-only.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ParallelSolverInUse" command="GetParallelSolverInUse" information_only="1"
+          number_of_elements="1" default_values="0">
+        <SimpleIntInformationHelper/>
+        <Documentation>The last execution's parallel solve: 1 Distributed (MUMPS), 0 otherwise; read-only.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="NumberOfAnchors" command="GetNumberOfAnchors" information_only="1"
           number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper/>
@@ -342,6 +360,7 @@
         <Property name="AngleRange"/>
         <Property name="CoarseSamples"/>
         <Property name="RegionOfInterest"/>
+        <Property name="ParallelSolver"/>
       </PropertyGroup>
       <PropertyGroup label="Active anchor (box widget)" panel_widget="InteractiveBox">
         <Property function="Position" name="ActiveAnchorPosition"/>

@@ -232,7 +232,7 @@ Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix&
 /// solve, so the chunking does not change it.
 Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
 {
-  if (chunk_count(rhs.cols(), 1) <= 1)
+  if (!solver.concurrentSolves() || chunk_count(rhs.cols(), 1) <= 1)
   {
     return refined_solve(solver, L, std::move(rhs));
   }

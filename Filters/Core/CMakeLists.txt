@@ -4,6 +4,7 @@ add_library(MaterialDeformCore STATIC
   BlendWeights.cxx
   DragSolver.cxx
   DragSolverSteps.cxx
+  DistributedSolver.cxx
   DualGraph.cxx
   Girth.cxx
   IdenticalPoints.cxx
@@ -69,6 +70,32 @@ if (MATERIALDEFORM_USE_CHOLMOD)
 else ()
   target_sources(MaterialDeformCore PRIVATE MinimumDegreeEigen.cxx)
 endif ()
+# MUMPS (SparseSPDSolver::Backend::Mumps, DistributedSolver.cxx): the distributed solve of an MPI
+# run. Not in the table (it needs every rank, see DistributedSolver.h); without it
+# DistributedSolver.cxx builds stubs and a Distributed run falls back to the gather.
+find_path(MUMPS_INCLUDE_DIR dmumps_c.h PATH_SUFFIXES mumps)
+find_library(DMUMPS_LIBRARY dmumps)
+find_package(MPI COMPONENTS C QUIET)
+set(mumps_found OFF)
+if (MUMPS_INCLUDE_DIR AND DMUMPS_LIBRARY AND MPI_C_FOUND AND NOT MATERIALDEFORM_FUZZ)
+  set(mumps_found ON)
+endif ()
+option(MATERIALDEFORM_MUMPS "Distributed sparse solve under MPI with MUMPS (libmumps-dev)" ${mumps_found})
+if (MATERIALDEFORM_MUMPS AND NOT mumps_found)
+  message(FATAL_ERROR "MATERIALDEFORM_MUMPS needs dmumps_c.h, libdmumps and MPI (Debian: libmumps-dev)")
+endif ()
+if (MATERIALDEFORM_MUMPS)
+  target_include_directories(MaterialDeformCore PRIVATE "${MUMPS_INCLUDE_DIR}")
+  target_link_libraries(MaterialDeformCore PRIVATE "${DMUMPS_LIBRARY}" MPI::MPI_C)
+  # The C API only (OpenMPI's mpi.h would pull in its deprecated C++ bindings).
+  set_property(SOURCE DistributedSolver.cxx APPEND PROPERTY COMPILE_DEFINITIONS
+    MDCORE_HAVE_MUMPS OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "MaterialDeformCore: distributed solve by MUMPS (${DMUMPS_LIBRARY})")
+else ()
+  message(STATUS "MaterialDeformCore: no MUMPS, a Distributed run falls back to the gather")
+endif ()
+set(MATERIALDEFORM_HAVE_MUMPS ${MATERIALDEFORM_MUMPS} PARENT_SCOPE)
+
 set(MDCORE_BACKEND_DECLARATIONS "")
 set(MDCORE_BACKEND_ENTRIES "")
 foreach (backend IN LISTS MDCORE_SOLVER_BACKENDS)

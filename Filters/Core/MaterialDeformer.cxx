@@ -87,7 +87,8 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     return !abortRequested.load();
   };
   // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
-  const bool concurrent = thread_count() > 1;
+  // A distributed solver's calls go to every rank in one order: one step after the other.
+  const bool concurrent = thread_count() > 1 && SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]() { return this->prepare_weights(weightsStep, weightCounts); });
   const Report positions = this->prepare_positions(positionsStep);
@@ -421,9 +422,20 @@ Report MaterialDeformer::deform_batch(const std::vector<std::vector<AnchorTransf
   {
     this->BatchScratch.resize(static_cast<size_t>(count));
   }
-  // Each solve reads the shared factorization and writes only out[i] and its own scratch.
-  parallel_tasks(
-    count, [&](int i) { this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]); });
+  // Each solve reads the shared factorization and writes only out[i] and its own scratch; a
+  // solver whose solves are collective over MPI ranks (Mumps) takes them one after the other.
+  const auto one = [&](int i) { this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]); };
+  if (this->Solver.concurrentSolves())
+  {
+    parallel_tasks(count, one);
+  }
+  else
+  {
+    for (int i = 0; i < count; ++i)
+    {
+      one(i);
+    }
+  }
   this->Stats.solves += count;
   for (int i = 0; i < count; ++i)
   {

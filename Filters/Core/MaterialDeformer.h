@@ -78,9 +78,10 @@ public:
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
 
   /// deform() for several sets of transforms (transforms[i] gives out[i]), concurrently on
-  /// thread_count() threads (Parallel.h), each with its own scratch: out[i] is what deform()
-  /// would give. statistics().solves grows by the count of solves. Returns the first failure
-  /// in index order (invalid transforms: nothing is solved).
+  /// thread_count() threads (Parallel.h; one after the other with a Mumps solver), each with
+  /// its own scratch: out[i] is what deform() would give. statistics().solves grows by the
+  /// count of solves. Returns the first failure in index order (invalid transforms: nothing is
+  /// solved).
   Report deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
     std::vector<Points>& out,
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
@@ -124,8 +125,8 @@ public:
   SparseMatrix positionMatrix() const;
 
 private:
-  /// Steps 1 and 2 of prepare(), concurrently when there is a second core; the outcome is that
-  /// of running step 1, then step 2.
+  /// Steps 1 and 2 of prepare(), concurrently when there is a second core (not with Mumps); the
+  /// outcome is that of running step 1, then step 2.
   Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
   /// Step 1 (docs/method.md, Step 1): W, and AxisW with anisotropic bending. step(fraction of
   /// this step) returns false to abort.

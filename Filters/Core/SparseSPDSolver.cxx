@@ -2,6 +2,7 @@
 // text); the backends (SolverBackend.h) do the factorizations and solves.
 #include "SparseSPDSolver.h"
 
+#include "DistributedSolver.h"
 #include "LargeBuffer.h"
 #include "SolverBackend.h"
 
@@ -11,6 +12,8 @@
 
 namespace mdcore
 {
+std::unique_ptr<SolverBackend> make_mumps_backend(); // DistributedSolver.cxx, not in the table
+
 namespace
 {
 std::atomic<SparseSPDSolver::Backend> DefaultBackend{ SparseSPDSolver::Backend::Builtin };
@@ -39,7 +42,7 @@ std::unique_ptr<SolverBackend> make_backend(SparseSPDSolver::Backend backend)
       return SolverBackends[i].make();
     }
   }
-  return nullptr;
+  return backend == SparseSPDSolver::Backend::Mumps ? make_mumps_backend() : nullptr;
 }
 } // namespace
 
@@ -123,6 +126,10 @@ SparseSPDSolver& SparseSPDSolver::operator=(SparseSPDSolver&&) noexcept = defaul
 
 bool SparseSPDSolver::available(Backend backend)
 {
+  if (backend == Backend::Mumps)
+  {
+    return distributed_solver_available();
+  }
   for (int i = 0; i < SolverBackendCount; ++i)
   {
     if (SolverBackends[i].backend == backend)
@@ -153,6 +160,8 @@ const char* SparseSPDSolver::backend_name(Backend backend)
       return "Cholmod";
     case Backend::SimplicialLDLT:
       return "SimplicialLDLT";
+    case Backend::Mumps:
+      return "Mumps";
   }
   return "unknown";
 }

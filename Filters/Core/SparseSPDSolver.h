@@ -38,7 +38,10 @@ public:
   {
     Builtin,
     Cholmod,
-    SimplicialLDLT ///< Eigen's SimplicialLDLT, a plain reference (formerly an alias of Builtin)
+    SimplicialLDLT, ///< Eigen's SimplicialLDLT, a plain reference (formerly an alias of Builtin)
+    /// MUMPS over the ranks of an MPI run (DistributedSolver.h): usable only on rank 0 of a
+    /// DistributedSession, so not in available_backends() (a solver of one process).
+    Mumps
   };
 
   /// backend: defaults to default_backend().
@@ -49,9 +52,9 @@ public:
 
   /// True if this build has the backend.
   static bool available(Backend backend);
-  /// The backends this build has, Builtin first.
+  /// The backends this build has that run in one process, Builtin first.
   static std::vector<Backend> available_backends();
-  /// The backend's enumerator name ("Builtin", "Cholmod", "SimplicialLDLT").
+  /// The backend's enumerator name ("Builtin", "Cholmod", "SimplicialLDLT", "Mumps").
   static const char* backend_name(Backend backend);
 
   /// Process-wide backend of default-constructed solvers (both of MaterialDeformer's
@@ -87,6 +90,11 @@ public:
 
   /// In place: B (n by k) <- A^-1 B, any number of columns; unchanged without a factorization.
   void solve(Eigen::MatrixXd& B) const;
+
+  /// Whether several threads may solve with this solver at once (false for Mumps: its calls are
+  /// collective over the ranks, in one order, from one thread).
+  bool concurrentSolves() const { return concurrent_solves(this->Kind); }
+  static bool concurrent_solves(Backend backend) { return backend != Backend::Mumps; }
 
   Eigen::Index size() const { return this->Size; }
   /// Entries stored for the factor L (fill-in, including the explicit zeros of the

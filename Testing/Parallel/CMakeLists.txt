@@ -24,6 +24,28 @@ foreach (name IN LISTS mpi_tests)
     ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary")
 endforeach ()
 
+# ParallelSolver Distributed (MUMPS): the deform tests again on 2 and 3 ranks (oversubscribed on
+# this 2-core machine). Without MUMPS in the build they are listed and skipped (return code 77).
+set(distributed_tests TestParallelMaterialDeform TestParallelAnisotropicDeform TestParallelErrors)
+foreach (ranks 2 3)
+  foreach (name IN LISTS distributed_tests)
+    string(REPLACE "TestParallel" "" short "${name}")
+    set(test MaterialDeform.MPI.Distributed.${short}.np${ranks})
+    if (MATERIALDEFORM_HAVE_MUMPS)
+      add_test(NAME ${test}
+        COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np ${ranks}
+                "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+                "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py" "$<TARGET_FILE:MaterialDeformation>")
+      set_tests_properties(${test} PROPERTIES TIMEOUT 300
+        FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
+        ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary;MD_PARALLEL_SOLVER=Distributed;MD_MPI_RANKS=${ranks}")
+    else ()
+      add_test(NAME ${test} COMMAND sh -c "echo 'skipped: this build has no MUMPS (MATERIALDEFORM_MUMPS)'; exit 77")
+      set_tests_properties(${test} PROPERTIES SKIP_RETURN_CODE 77)
+    endif ()
+  endforeach ()
+endforeach ()
+
 # Client/server: pvpython starts `mpiexec -np 2 pvserver`, connects, compares with builtin.
 find_program(PVPYTHON_EXECUTABLE pvpython)
 find_program(PVSERVER_EXECUTABLE pvserver)
@@ -34,6 +56,18 @@ if (PVPYTHON_EXECUTABLE AND PVSERVER_EXECUTABLE)
   set_tests_properties(MaterialDeform.MPI.Server PROPERTIES TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
     ENVIRONMENT "MD_MPIEXEC=${MPIEXEC_EXECUTABLE};MD_PVSERVER=${PVSERVER_EXECUTABLE}")
+  if (MATERIALDEFORM_HAVE_MUMPS)
+    add_test(NAME MaterialDeform.MPI.Distributed.Server
+      COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+              "${CMAKE_CURRENT_SOURCE_DIR}/TestParallelServer.py" "$<TARGET_FILE:MaterialDeformation>")
+    set_tests_properties(MaterialDeform.MPI.Distributed.Server PROPERTIES TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
+      ENVIRONMENT "MD_MPIEXEC=${MPIEXEC_EXECUTABLE};MD_PVSERVER=${PVSERVER_EXECUTABLE};MD_PARALLEL_SOLVER=Distributed")
+  else ()
+    add_test(NAME MaterialDeform.MPI.Distributed.Server
+      COMMAND sh -c "echo 'skipped: this build has no MUMPS (MATERIALDEFORM_MUMPS)'; exit 77")
+    set_tests_properties(MaterialDeform.MPI.Distributed.Server PROPERTIES SKIP_RETURN_CODE 77)
+  endif ()
 endif ()
 
 # Sanitized build: pvpython, pvbatch (and mpiexec) load the instrumented plugin (ASan runtime preloaded).

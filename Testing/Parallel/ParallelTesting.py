@@ -19,6 +19,23 @@ from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 SERIAL = "--serial" in sys.argv
+# The parallel solve under test (ParallelSolver) and the ranks expected (CMakeLists.txt sets them).
+PARALLEL_SOLVER = os.environ.get("MD_PARALLEL_SOLVER", "Gather")
+RANKS = int(os.environ.get("MD_MPI_RANKS", "2"))
+
+
+def parallel_solver(proxy):
+    """Sets the filter's ParallelSolver to the one under test; returns the proxy."""
+    proxy.ParallelSolver = PARALLEL_SOLVER
+    return proxy
+
+
+def check_solver_in_use(proxy):
+    """With Distributed (in parallel): the last execution really used MUMPS."""
+    if SERIAL or PARALLEL_SOLVER != "Distributed":
+        return
+    proxy.UpdatePropertyInformation()
+    check(proxy.GetPropertyValue("ParallelSolverInUse") == 1, "the solve was distributed (MUMPS)")
 
 
 def load_plugin():

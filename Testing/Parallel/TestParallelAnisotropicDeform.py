@@ -48,7 +48,7 @@ else:
     print("selected point copies by rank:", np.bincount(ids[0::2], minlength=T.number_of_ranks()))
 selection = IDSelectionSource(IDs=ids, FieldType='POINT')
 
-d = simple.AnisotropicDeform(Input=arrays, Selection=selection)
+d = T.parallel_solver(simple.AnisotropicDeform(Input=arrays, Selection=selection))
 d.BendingStiffnessXYZ = ['POINTS', 'BendXYZ']
 d.BendingStiffnessX = ['CELLS', 'BendX']
 d.AxesFromPrincipalAxes = 1
@@ -69,7 +69,7 @@ if T.SERIAL:
 
 check = T.check
 ranks = T.number_of_ranks()
-check(ranks == 2, f"2 ranks (got {ranks})")
+check(ranks == T.RANKS, f"{T.RANKS} ranks (got {ranks})")
 ref = T.run_serial_reference(__file__)
 pm = T.match(T.keys(X), T.keys(ref["rest"]))
 cm = T.match(T.keys(cent), T.keys(ref["cent"]))
@@ -86,4 +86,5 @@ out_cells = T.cells_per_rank(d, ranks)
 print("cells per rank: input", inp_cells.tolist(), "output", out_cells.tolist())
 check(np.array_equal(inp_cells, out_cells) and (inp_cells > 0).all(),
       "each rank's output has its input piece's cells")
+T.check_solver_in_use(d)
 T.finish()

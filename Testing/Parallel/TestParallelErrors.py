@@ -1,5 +1,5 @@
 """MPI: errors fail the filter on every rank without a hang (ctest TIMEOUT): a bad stiffness
-value in one cell of rank 1's piece (rank 0 names the global cell; every rank's output is
+value in one cell of rank 1's piece (2 ranks; rank 2's with 3) (rank 0 names the global cell; every rank's output is
 empty), recovery when it is fixed, an array present on one rank's piece only, and
 LearnStiffness with poses split differently from the reference."""
 import os
@@ -20,7 +20,7 @@ import LearnStiffnessTesting as L  # noqa: E402
 
 check = T.check
 ranks = T.number_of_ranks()
-check(ranks == 2, f"2 ranks (got {ranks})")
+check(ranks == T.RANKS, f"{T.RANKS} ranks (got {ranks})")
 texts = []
 
 
@@ -60,9 +60,9 @@ arrays = ProgrammableFilter(Input=mesh)
 arrays.Script = 'MODE = "bad"\n' + script
 tagged = T.fetch(T.rank_tag(arrays))
 bad = np.where(np.array(tagged.CellData["Shear"]) < 0)[0]
-check(len(bad) == 1 and int(np.array(tagged.CellData["Rank"])[bad[0]]) == 1, "the bad value is in rank 1's piece")
+check(len(bad) == 1 and int(np.array(tagged.CellData["Rank"])[bad[0]]) >= 1, "the bad value is in another rank's piece than 0")
 selection = IDSelectionSource(IDs=[0, 3, 1, 5], FieldType='CELL')
-d = watch(simple.MaterialDeform(Input=arrays, Selection=selection))
+d = T.parallel_solver(watch(simple.MaterialDeform(Input=arrays, Selection=selection)))
 d.ShearStiffness = ['CELLS', 'Shear']
 d.AnchorRotations = [0, 0, 1, 45]
 out = T.fetch(d)
@@ -78,6 +78,7 @@ out = T.fetch(d)
 per_rank = T.cells_per_rank(d, ranks)
 check(out.GetNumberOfCells() == tagged.GetNumberOfCells() and (per_rank > 0).all() and not texts,
       f"fixed: output on every rank again {per_rank.tolist()}")
+T.check_solver_in_use(d)
 
 # An array on rank 0's piece only.
 texts.clear()

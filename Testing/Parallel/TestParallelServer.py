@@ -1,7 +1,8 @@
 """Client/server: a pvpython client connects to `mpiexec -np 2 pvserver` (started here), runs
 MaterialDeform with a selection made in parallel on the server's 2 ranks, then disconnects and
 runs the same pipeline in a builtin (serial) session; the results must agree (1e-9 relative)
-and each server rank's output must hold its input piece's cells.
+and each server rank's output must hold its input piece's cells; a rotation change does not
+refactor. MD_PARALLEL_SOLVER chooses ParallelSolver (Gather or Distributed).
 Run with pvpython (not under mpiexec): pvpython TestParallelServer.py plugin.so."""
 import os
 import socket
@@ -58,15 +59,21 @@ o.PointData.append(1.0 + 9.0 * (X[:, 2] > 0.2), "Bend")
     rank = np.asarray(tagged.CellData["Rank"]).astype(int)
     first = {r: int(np.argmax(rank == r)) for r in set(rank.tolist())}
     ids = [v for i in patch for v in (int(rank[i]), i - first[int(rank[i])])]
-    d = MaterialDeform(Input=arrays, Selection=IDSelectionSource(IDs=ids, FieldType='CELL'))
+    d = T.parallel_solver(MaterialDeform(Input=arrays, Selection=IDSelectionSource(IDs=ids, FieldType='CELL')))
     d.BendingStiffness = ['POINTS', 'Bend']
     d.AnchorRotations = [0, 1, 0, 50, 0, 0, 1, -70]
     d.AnchorScales = [1.2, 1.0]
     d.PinnedAnchors = [1]
     out = T.fetch(d)
-    result = dict(rest=np.array(tagged.Points, dtype=float), X=np.array(out.Points, dtype=float),
-                  cent=cent, anchor=np.array(out.CellData["AnchorId"]))
+    X = np.array(out.Points, dtype=float)
+    d.AnchorRotations = [0, 1, 0, 20, 1, 0, 0, 30]  # rotation only: the factors are re-used
+    X2 = np.array(T.fetch(d).Points, dtype=float)
+    d.UpdatePropertyInformation()
+    result = dict(rest=np.array(tagged.Points, dtype=float), X=X, X2=X2,
+                  cent=cent, anchor=np.array(out.CellData["AnchorId"]),
+                  factorizations=d.GetPropertyValue("FactorizationCount"))
     if parallel:
+        T.check_solver_in_use(d)
         result["in_cells"] = T.cells_per_rank(arrays, 2)
         result["out_cells"] = T.cells_per_rank(d, 2)
     return result
@@ -89,9 +96,11 @@ ser = pipeline(False)
 pm = T.match(T.keys(par["rest"]), T.keys(ser["rest"]))
 cm = T.match(T.keys(par["cent"]), T.keys(ser["cent"]))
 e = T.relative_difference(par["X"], ser["X"][pm])
-print(f"pvserver (2 ranks) vs builtin: max relative difference {e:.3e}")
+e2 = T.relative_difference(par["X2"], ser["X2"][pm])
+print(f"pvserver (2 ranks, {T.PARALLEL_SOLVER}) vs builtin: max relative difference {e:.3e}, update {e2:.3e}")
 print("cells per server rank: input", par["in_cells"].tolist(), "output", par["out_cells"].tolist())
-check(e < 1e-9, "pvserver result equals the serial one (1e-9 relative)")
+check(e < 1e-9 and e2 < 1e-9, "pvserver result equals the serial one (1e-9 relative), after an update too")
+check(par["factorizations"] == 1, f"the rotation change re-used the factorizations (count {par['factorizations']})")
 check(np.array_equal(par["anchor"], ser["anchor"][cm]) and par["anchor"].max() == 1, "same anchors")
 check(np.array_equal(par["in_cells"], par["out_cells"]) and (par["in_cells"] > 0).all(),
       "each server rank's output has its input piece's cells")
