@@ -59,7 +59,11 @@ void create_instance(MPI_Comm base, int key)
   auto in = std::make_unique<Instance>();
   MPI_Comm_dup(base, &in->comm);
   in->id.comm_fortran = static_cast<MUMPS_INT>(MPI_Comm_c2f(in->comm));
-  in->id.par = 1;
+  // PAR = 0: rank 0 (the host) analyses, distributes the matrix and centralizes the right-hand
+  // sides, but keeps no factor: it already holds the gathered mesh and the problem. Measured at
+  // 1M faces on 2 ranks: the largest rank's peak 1,104 MB with PAR = 0, 1,427 MB (rank 0) with
+  // PAR = 1 (README, Distributed solve).
+  in->id.par = 0;
   in->id.sym = 1;
   run(*in, JobInit);
   // Silent (errors become messages, see mumps_error); assembled, centralized matrix; dense,

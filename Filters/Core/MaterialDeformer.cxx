@@ -81,16 +81,24 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     }
     return !aborted;
   };
+  // A distributed solver's calls go to every rank in one order: one step after the other, step 1
+  // first, so that its factor is freed before step 2's is made (the ranks hold one factor at a
+  // time); step 1 then reports progress (and sees an abort) on this thread. The serial path
+  // keeps its order.
+  const bool distributed = !SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
   const auto weightsStep = [&](double fraction)
   {
     weightsFraction = fraction;
-    return !abortRequested.load();
+    return distributed ? positionsStep(positionsFraction) : !abortRequested.load();
   };
   // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
-  // A distributed solver's calls go to every rank in one order: one step after the other.
-  const bool concurrent = thread_count() > 1 && SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
+  const bool concurrent = thread_count() > 1 && !distributed;
   std::future<Report> weights = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]() { return this->prepare_weights(weightsStep, weightCounts); });
+  if (distributed)
+  {
+    weights.wait();
+  }
   const Report positions = this->prepare_positions(positionsStep);
   if (concurrent)
   {
