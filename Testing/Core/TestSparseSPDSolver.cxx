@@ -155,6 +155,25 @@ TEST(SparseSPDSolver, Backends)
   EXPECT_EQ(names.size(), 3u);
 }
 
+TEST(SparseSPDSolver, MumpsNeedsASession)
+{
+  // MUMPS runs over the ranks of an MPI run (DistributedSolver.h): never a solver of one
+  // process, so not listed, and outside a DistributedSession it fails with one message.
+  using Backend = SparseSPDSolver::Backend;
+  const std::vector<Backend> all = SparseSPDSolver::available_backends();
+  EXPECT_EQ(std::find(all.begin(), all.end(), Backend::Mumps), all.end());
+  EXPECT_STREQ(SparseSPDSolver::backend_name(Backend::Mumps), "Mumps");
+  EXPECT_FALSE(SparseSPDSolver::concurrent_solves(Backend::Mumps));
+  EXPECT_TRUE(SparseSPDSolver(Backend::Builtin).concurrentSolves());
+  SparseSPDSolver solver(Backend::Mumps);
+  EXPECT_FALSE(solver.concurrentSolves());
+  EXPECT_FALSE(solver.factorize(SparseMatrix(Eigen::MatrixXd::Identity(3, 3).sparseView())));
+  const std::string expected =
+    SparseSPDSolver::available(Backend::Mumps) ? "only be used during a parallel execution" : "this build has no Mumps";
+  EXPECT_NE(solver.error().find(expected), std::string::npos) << solver.error();
+  EXPECT_EQ(SparseSPDSolver::default_backend(), Backend::Builtin);
+}
+
 TEST_P(SolverTest, Solve3MatchesSimplicialLDLT)
 {
   std::mt19937 rng(31);
