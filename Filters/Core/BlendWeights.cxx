@@ -234,7 +234,7 @@ Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix&
 Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
 {
   const Eigen::Index k = rhs.cols(), groups = (k + 2) / 3;
-  if (chunk_count(groups, 1) <= 1)
+  if (!solver.concurrentSolves() || chunk_count(groups, 1) <= 1)
   {
     return refined_solve(solver, L, std::move(rhs));
   }

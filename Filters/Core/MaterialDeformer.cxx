@@ -73,11 +73,17 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     return !aborted;
   };
   // The weights' analysis on a second thread while this one analyses the positions (the
-  // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
-  // build (MDCORE_SERIAL), so a run's coverage is reproducible.
+  // progress callback is only ever called from this thread). A distributed solver's calls go
+  // to every rank in one order, from one thread: then step 1's analysis runs first, here.
+  // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
+  const bool concurrent = thread_count() > 1 && SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
   BlendWeightSystem weights;
-  std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
+  std::future<Report> weightAnalysis = std::async(concurrent ? std::launch::async : std::launch::deferred,
     [&]() { return this->analyze_weights(weights, weightCounts); });
+  if (!concurrent)
+  {
+    weightAnalysis.wait();
+  }
   Report positions = this->analyze_positions();
   while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
   {
@@ -430,16 +436,27 @@ Report MaterialDeformer::deform_batch(const std::vector<std::vector<AnchorTransf
   {
     this->BatchScratch.resize(static_cast<size_t>(count));
   }
-  // Each solve reads the shared factorization and writes only out[i] and its own scratch.
-  parallel_tasks(count,
-    [&](int i)
+  // Each solve reads the shared factorization and writes only out[i] and its own scratch; a
+  // solver whose solves are collective over MPI ranks (Mumps) takes them one after the other.
+  const auto one = [&](int i)
+  {
+    this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]);
+    if (then)
     {
-      this->deform_with(anchorLog[i], transforms[i], out[i], axes, this->BatchScratch[i]);
-      if (then)
-      {
-        then(i);
-      }
-    });
+      then(i);
+    }
+  };
+  if (this->Solver.concurrentSolves())
+  {
+    parallel_tasks(count, one);
+  }
+  else
+  {
+    for (int i = 0; i < count; ++i)
+    {
+      one(i);
+    }
+  }
   this->Stats.solves += count;
   for (int i = 0; i < count; ++i)
   {

@@ -78,9 +78,10 @@ public:
     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity());
 
   /// deform() for several sets of transforms (transforms[i] gives out[i]), concurrently on
-  /// thread_count() threads (Parallel.h), each with its own scratch: out[i] is what deform()
-  /// would give. then(i), if given, runs on the task that solved out[i], right after (for
-  /// work on each result that should run concurrently too). statistics().solves grows by the
+  /// thread_count() threads (Parallel.h; one after the other with a Mumps solver), each with
+  /// its own scratch: out[i] is what deform() would give. then(i), if given, runs on the task
+  /// that solved out[i], right after (for work on each result that should run concurrently
+  /// too). statistics().solves grows by the
   /// count of solves. Returns the first failure in index order (invalid transforms: nothing is
   /// solved).
   Report deform_batch(const std::vector<std::vector<AnchorTransform>>& transforms,
@@ -128,10 +129,11 @@ public:
 
 private:
   /// Steps 1 and 2 of prepare(): first both systems' analyses (assembly, ordering, symbolic
-  /// analysis; mostly serial work), side by side when there is a second core; then the numeric
-  /// work of step 1 and of step 2, one after the other, each on all threads, so that one
-  /// numeric factorization's workspace is alive at a time. The outcome is that of running step
-  /// 1, then step 2.
+  /// analysis; mostly serial work), side by side when there is a second core (not with Mumps,
+  /// whose calls are collective: then step 1's analysis first); then the numeric work of step 1
+  /// and of step 2, one after the other, each on all threads, so that one numeric
+  /// factorization's workspace (and with Mumps one factor) is alive at a time. The outcome is
+  /// that of running step 1, then step 2.
   Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
   /// Step 1 (docs/method.md, Step 1), first half: the weight system's unknowns and analysis.
   Report analyze_weights(BlendWeightSystem& S, BlendSolveCounts& counts) const;
