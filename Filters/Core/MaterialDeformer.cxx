@@ -72,43 +72,62 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     aborted = aborted || (progress && !progress(fraction));
     return !aborted;
   };
-  // The weights' analysis on a second thread while this one analyses the positions (the
-  // progress callback is only ever called from this thread). A distributed solver's calls go
-  // to every rank in one order, from one thread: then step 1's analysis runs first, here.
-  // thread_count() is 1 in the fuzz build (MDCORE_SERIAL), so a run's coverage is reproducible.
-  const bool concurrent = thread_count() > 1 && SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
-  BlendWeightSystem weights;
-  std::future<Report> weightAnalysis = std::async(concurrent ? std::launch::async : std::launch::deferred,
-    [&]() { return this->analyze_weights(weights, weightCounts); });
-  if (!concurrent)
-  {
-    weightAnalysis.wait();
-  }
-  Report positions = this->analyze_positions();
-  while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
-  {
-    at(0.5 * analysisEnd);
-  }
-  Report report = weightAnalysis.get();
-  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
+  Report report;
   const auto fail = [&](const Report& failed) -> Report
   {
     report.aborted = aborted || failed.aborted;
     return report.fail(report.aborted ? std::string("aborted") : failed.error);
   };
-  if (!report.ok || !at(analysisEnd))
+  BlendWeightSystem weights;
+  const auto solveWeights = [&]
   {
-    return fail(report);
+    return this->solve_weights(
+      weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
+  };
+  // A solver whose calls are collective over MPI ranks (Mumps) gets them from this thread in one
+  // order: step 1 whole (its factor freed), then step 2, so the ranks hold one factor at a time.
+  const bool collective = !SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
+  Report positions;
+  if (collective)
+  {
+    report = this->analyze_weights(weights, weightCounts);
+    const Report solved = report.ok && at(analysisEnd) ? solveWeights() : report;
+    if (!report.ok || aborted || !solved.ok)
+    {
+      return fail(report.ok ? solved : report);
+    }
+    positions = this->analyze_positions();
   }
+  else
+  {
+    // The weights' analysis on a second thread while this one analyses the positions (the
+    // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
+    // build (MDCORE_SERIAL), so a run's coverage is reproducible.
+    std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
+      [&]() { return this->analyze_weights(weights, weightCounts); });
+    positions = this->analyze_positions();
+    while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
+    {
+      at(0.5 * analysisEnd);
+    }
+    report = weightAnalysis.get();
+    if (!report.ok || !at(analysisEnd))
+    {
+      return fail(report);
+    }
+  }
+  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
   if (!positions.ok)
   {
     return fail(positions);
   }
-  const Report solved = this->solve_weights(
-    weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
-  if (!solved.ok)
+  if (!collective)
   {
-    return fail(solved);
+    const Report solved = solveWeights();
+    if (!solved.ok)
+    {
+      return fail(solved);
+    }
   }
   const Report factored = this->factor_positions([&](double f) { return at(weightsEnd + (1.0 - weightsEnd) * f); });
   if (!factored.ok)

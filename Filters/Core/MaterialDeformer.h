@@ -129,11 +129,10 @@ public:
 
 private:
   /// Steps 1 and 2 of prepare(): first both systems' analyses (assembly, ordering, symbolic
-  /// analysis; mostly serial work), side by side when there is a second core (not with Mumps,
-  /// whose calls are collective: then step 1's analysis first); then the numeric work of step 1
-  /// and of step 2, one after the other, each on all threads, so that one numeric
-  /// factorization's workspace (and with Mumps one factor) is alive at a time. The outcome is
-  /// that of running step 1, then step 2.
+  /// analysis; mostly serial work), side by side when there is a second core; then the numeric
+  /// work of step 1 and of step 2, one after the other, each on all threads, so that one
+  /// numeric factorization's workspace is alive at a time. With Mumps, whose calls are
+  /// collective, step 1 whole, then step 2. The outcome is that of running step 1, then step 2.
   Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
   /// Step 1 (docs/method.md, Step 1), first half: the weight system's unknowns and analysis.
   Report analyze_weights(BlendWeightSystem& S, BlendSolveCounts& counts) const;
