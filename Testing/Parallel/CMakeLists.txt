@@ -36,9 +36,15 @@ foreach (ranks 2 3)
         COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np ${ranks}
                 "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
                 "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py" "$<TARGET_FILE:MaterialDeformation>")
+      # On 2 ranks with 2 threads per rank (STDThread): the core's concurrent paths (two systems
+      # at once, a drag's samples at once) must then run one after the other (MUMPS).
+      set(threads "")
+      if (ranks EQUAL 2)
+        set(threads ";VTK_SMP_BACKEND_IN_USE=STDThread;VTK_SMP_MAX_THREADS=2")
+      endif ()
       set_tests_properties(${test} PROPERTIES TIMEOUT 300
         FAIL_REGULAR_EXPRESSION "Traceback;FAIL "
-        ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary;MD_PARALLEL_SOLVER=Distributed;MD_MPI_RANKS=${ranks}")
+        ENVIRONMENT "LEARN_TEST_DIR=${CMAKE_BINARY_DIR}/Testing/Temporary;MD_PARALLEL_SOLVER=Distributed;MD_MPI_RANKS=${ranks}${threads}")
     else ()
       add_test(NAME ${test} COMMAND sh -c "echo 'skipped: this build has no MUMPS (MATERIALDEFORM_MUMPS)'; exit 77")
       set_tests_properties(${test} PROPERTIES SKIP_RETURN_CODE 77)
