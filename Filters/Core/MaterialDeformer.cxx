@@ -72,13 +72,15 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     aborted = aborted || (progress && !progress(fraction));
     return !aborted;
   };
+  if (!SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend()))
+  {
+    return this->prepare_weights_then_positions(at, weightCounts);
+  }
   // The weights' analysis on a second thread while this one analyses the positions (the
   // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
-  // build (MDCORE_SERIAL), so a run's coverage is reproducible. A distributed solver's (Mumps)
-  // calls go to every rank in one order: its analyses one after the other.
-  const bool concurrent = thread_count() > 1 && SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
+  // build (MDCORE_SERIAL), so a run's coverage is reproducible.
   BlendWeightSystem weights;
-  std::future<Report> weightAnalysis = std::async(concurrent ? std::launch::async : std::launch::deferred,
+  std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
     [&]() { return this->analyze_weights(weights, weightCounts); });
   Report positions = this->analyze_positions();
   while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
@@ -112,6 +114,48 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     return fail(factored);
   }
   return report;
+}
+
+Report MaterialDeformer::prepare_weights_then_positions(const std::function<bool(double)>& at,
+  BlendSolveCounts& weightCounts)
+{
+  // A distributed solver (Mumps): its calls go to every rank in one order, from this thread, and
+  // rank 0 keeps the gathered mesh: step 1 is analysed, solved and freed before step 2's system
+  // is assembled, so that every rank holds one system at a time (measured in the README,
+  // Distributed solve).
+  Report report;
+  const auto fail = [&](const Report& failed) -> Report
+  {
+    report.aborted = failed.aborted;
+    return report.fail(failed.aborted ? std::string("aborted") : failed.error);
+  };
+  const auto stop = [&]() -> Report
+  {
+    report.aborted = true;
+    return report.fail("aborted");
+  };
+  {
+    BlendWeightSystem weights;
+    report = this->analyze_weights(weights, weightCounts);
+    if (!report.ok || !at(0.2))
+    {
+      return report.ok ? stop() : fail(report);
+    }
+    const Report solved = this->solve_weights(
+      weights, [&](double f) { return at(0.2 + 0.3 * f); }, weightCounts);
+    if (!solved.ok)
+    {
+      return fail(solved);
+    }
+  }
+  const Report positions = this->analyze_positions();
+  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
+  if (!positions.ok || !at(0.7))
+  {
+    return positions.ok ? stop() : fail(positions);
+  }
+  const Report factored = this->factor_positions([&](double f) { return at(0.7 + 0.3 * f); });
+  return factored.ok ? report : fail(factored);
 }
 
 std::vector<Eigen::Ref<const Eigen::VectorXd>> MaterialDeformer::weight_fields() const

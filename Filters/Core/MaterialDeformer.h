@@ -128,11 +128,13 @@ public:
 
 private:
   /// Steps 1 and 2 of prepare(): first both systems' analyses (assembly, ordering, symbolic
-  /// analysis; mostly serial work), side by side when there is a second core (one after the
-  /// other with Mumps); then the numeric work of step 1 and of step 2, one after the other,
-  /// each on all threads, so that one numeric factorization's workspace is alive at a time. The
-  /// outcome is that of running step 1, then step 2.
+  /// analysis; mostly serial work), side by side when there is a second core; then the numeric work of step 1 and of
+  /// step 2, one after the other, each on all threads, so that one numeric factorization's workspace is alive at a
+  /// time. The outcome is that of running step 1, then step 2.
   Report prepare_weights_and_positions(const ProgressFunction& progress, BlendSolveCounts& weightCounts);
+  /// The same with a solver whose calls are collective (Mumps): step 1 whole (analysis, solve,
+  /// its factor freed), then step 2, on this thread; at(fraction) returns false to abort.
+  Report prepare_weights_then_positions(const std::function<bool(double)>& at, BlendSolveCounts& weightCounts);
   /// Step 1 (docs/method.md, Step 1), first half: the weight system's unknowns and analysis.
   Report analyze_weights(BlendWeightSystem& S, BlendSolveCounts& counts) const;
   /// Step 1, second half: W, and AxisW with anisotropic bending. step(fraction of this half)
