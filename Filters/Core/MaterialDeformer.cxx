@@ -72,62 +72,41 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     aborted = aborted || (progress && !progress(fraction));
     return !aborted;
   };
-  Report report;
+  if (!SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend()))
+  {
+    return this->prepare_weights_then_positions(at, weightCounts);
+  }
+  // The weights' analysis on a second thread while this one analyses the positions (the
+  // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
+  // build (MDCORE_SERIAL), so a run's coverage is reproducible.
+  BlendWeightSystem weights;
+  std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
+    [&]() { return this->analyze_weights(weights, weightCounts); });
+  Report positions = this->analyze_positions();
+  while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
+  {
+    at(0.5 * analysisEnd);
+  }
+  Report report = weightAnalysis.get();
+  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
   const auto fail = [&](const Report& failed) -> Report
   {
     report.aborted = aborted || failed.aborted;
     return report.fail(report.aborted ? std::string("aborted") : failed.error);
   };
-  BlendWeightSystem weights;
-  const auto solveWeights = [&]
+  if (!report.ok || !at(analysisEnd))
   {
-    return this->solve_weights(
-      weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
-  };
-  // A solver whose calls are collective over MPI ranks (Mumps) gets them from this thread in one
-  // order: step 1 whole (its factor freed), then step 2, so the ranks hold one factor at a time.
-  const bool collective = !SparseSPDSolver::concurrent_solves(SparseSPDSolver::default_backend());
-  Report positions;
-  if (collective)
-  {
-    report = this->analyze_weights(weights, weightCounts);
-    const Report solved = report.ok && at(analysisEnd) ? solveWeights() : report;
-    if (!report.ok || aborted || !solved.ok)
-    {
-      return fail(report.ok ? solved : report);
-    }
-    positions = this->analyze_positions();
+    return fail(report);
   }
-  else
-  {
-    // The weights' analysis on a second thread while this one analyses the positions (the
-    // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
-    // build (MDCORE_SERIAL), so a run's coverage is reproducible.
-    std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
-      [&]() { return this->analyze_weights(weights, weightCounts); });
-    positions = this->analyze_positions();
-    while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
-    {
-      at(0.5 * analysisEnd);
-    }
-    report = weightAnalysis.get();
-    if (!report.ok || !at(analysisEnd))
-    {
-      return fail(report);
-    }
-  }
-  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
   if (!positions.ok)
   {
     return fail(positions);
   }
-  if (!collective)
+  const Report solved = this->solve_weights(
+    weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
+  if (!solved.ok)
   {
-    const Report solved = solveWeights();
-    if (!solved.ok)
-    {
-      return fail(solved);
-    }
+    return fail(solved);
   }
   const Report factored = this->factor_positions([&](double f) { return at(weightsEnd + (1.0 - weightsEnd) * f); });
   if (!factored.ok)
@@ -135,6 +114,48 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
     return fail(factored);
   }
   return report;
+}
+
+Report MaterialDeformer::prepare_weights_then_positions(const std::function<bool(double)>& at,
+  BlendSolveCounts& weightCounts)
+{
+  // A distributed solver (Mumps): its calls go to every rank in one order, from this thread, and
+  // rank 0 keeps the gathered mesh: step 1 is analysed, solved and freed before step 2's system
+  // is assembled, so that every rank holds one system at a time (measured in the README,
+  // Distributed solve).
+  Report report;
+  const auto fail = [&](const Report& failed) -> Report
+  {
+    report.aborted = failed.aborted;
+    return report.fail(failed.aborted ? std::string("aborted") : failed.error);
+  };
+  const auto stop = [&]() -> Report
+  {
+    report.aborted = true;
+    return report.fail("aborted");
+  };
+  {
+    BlendWeightSystem weights;
+    report = this->analyze_weights(weights, weightCounts);
+    if (!report.ok || !at(0.2))
+    {
+      return report.ok ? stop() : fail(report);
+    }
+    const Report solved = this->solve_weights(
+      weights, [&](double f) { return at(0.2 + 0.3 * f); }, weightCounts);
+    if (!solved.ok)
+    {
+      return fail(solved);
+    }
+  }
+  const Report positions = this->analyze_positions();
+  report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
+  if (!positions.ok || !at(0.7))
+  {
+    return positions.ok ? stop() : fail(positions);
+  }
+  const Report factored = this->factor_positions([&](double f) { return at(0.7 + 0.3 * f); });
+  return factored.ok ? report : fail(factored);
 }
 
 std::vector<Eigen::Ref<const Eigen::VectorXd>> MaterialDeformer::weight_fields() const
