@@ -398,9 +398,9 @@ int run_case(const std::string& spec, const std::string& backend, int updates, c
   const Eigen::Index vertices = problem.rest.rows();
   auto t = Clock::now();
 
-  // Preparation: blend weights and both factorizations (the deformer runs the two steps on
-  // two threads when the machine has more than one core); a soup's includes its weld, as the
-  // filter's preparation does.
+  // Preparation: blend weights and both factorizations (both analyses side by side, then the
+  // numeric work on all threads, when the machine has more than one core); a soup's includes
+  // its weld, as the filter's preparation does.
   mdcore::MaterialDeformer deformer;
   t = Clock::now();
   const mdcore::Report report = deformer.prepare(std::move(problem));
