@@ -20,6 +20,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkStaticPointLocator.h"
 #include "vtkUnsignedCharArray.h"
 
 #include "Messages.h"
@@ -55,10 +56,13 @@ int AttributeType(const ArrayChoice& choice)
   return choice.second == vtkDataObject::FIELD_ASSOCIATION_POINTS ? vtkDataObject::POINT : vtkDataObject::CELL;
 }
 
+/// Relative to the global bounding-box diagonal, the distance under which two points are the
+/// same point: pieces may compute a shared point slightly differently (a sphere's seam:
+/// sin(2 pi) != 0).
+constexpr double SamePointTolerance = 1e-9;
+
 /// Collective: vtkGenerateGlobalIds's point ids (local ids if it gives none), which every rank
-/// runs, also an empty one. Pieces may compute a shared point slightly differently (a sphere's
-/// seam: sin(2 pi) != 0), so points closer than 1e-9 of the global bounding-box diagonal are
-/// the same point.
+/// runs, also an empty one; points closer than SamePointTolerance are meant to be the same.
 std::vector<vtkIdType> GeneratedPointIds(vtkMultiProcessController* controller, vtkPolyData* input)
 {
   const vtkIdType n = input ? input->GetNumberOfPoints() : 0;
@@ -90,7 +94,7 @@ std::vector<vtkIdType> GeneratedPointIds(vtkMultiProcessController* controller, 
   }
   vtkNew<vtkGenerateGlobalIds> generate;
   generate->SetController(controller);
-  generate->SetTolerance(1e-9 * std::sqrt(diagonal2));
+  generate->SetTolerance(SamePointTolerance * std::sqrt(diagonal2));
   generate->SetInputData(copy);
   generate->Update();
   auto* out = vtkPolyData::SafeDownCast(generate->GetOutputDataObject(0));
@@ -209,13 +213,25 @@ vtkSmartPointer<vtkPoints> AssemblePoints(const Pieces& pieces, Assembly& A, std
   return points;
 }
 
-/// Rank 0: a ghost cell's global cell is the owned cell with the same global points (-1 if
-/// none). `origin`: (rank, local cell) of every global cell.
+/// Rank 0: a ghost cell's global cell is the owned cell with the same points (-1 if none),
+/// points within SamePointTolerance being the same: vtkGenerateGlobalIds may leave a seam's
+/// copies apart (a sphere's seam on 3 ranks), and a ghost copy then uses one copy and its
+/// owner the other. `origin`: (rank, local cell) of every global cell.
 void MapGhostCells(const Pieces& pieces,
   const std::vector<std::pair<int, vtkIdType>>& origin,
   const std::vector<std::pair<int, vtkIdType>>& ghosts,
   Assembly& A)
 {
+  vtkNew<vtkIdTypeArray> same; // the representative of every global point
+  {
+    vtkNew<vtkPolyData> cloud;
+    cloud->SetPoints(A.mesh->GetPoints());
+    vtkNew<vtkStaticPointLocator> locator;
+    locator->SetDataSet(cloud);
+    locator->BuildLocator();
+    same->SetNumberOfTuples(cloud->GetNumberOfPoints());
+    locator->MergePoints(SamePointTolerance * cloud->GetLength(), same->GetPointer(0));
+  }
   vtkNew<vtkIdList> ids;
   const auto key = [&](int r, vtkIdType cell)
   {
@@ -223,7 +239,7 @@ void MapGhostCells(const Pieces& pieces,
     std::vector<vtkIdType> k(static_cast<size_t>(ids->GetNumberOfIds()));
     for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
     {
-      k[i] = A.pointOfRank[r][ids->GetId(i)];
+      k[i] = same->GetValue(A.pointOfRank[r][ids->GetId(i)]);
     }
     std::sort(k.begin(), k.end());
     return k;

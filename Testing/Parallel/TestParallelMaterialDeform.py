@@ -101,42 +101,39 @@ check(np.array_equal(inp_cells, out_cells) and (inp_cells > 0).all(),
 ci, oi = T.connectivity(tagged), T.connectivity(out2)
 check(np.array_equal(ci[0], oi[0]) and np.array_equal(ci[1], oi[1]), "same cells, same local connectivity")
 
-# On 3 ranks the ghost cells' BlendWeights and AnchorId differ from the serial ones with Gather as
-# well (the points are right): a limitation of the scatter, not of the solver; 2 ranks only.
-if T.RANKS == 2:
-    # With ghost cells (GhostCellsGenerator: each piece also holds a layer of its neighbour's cells):
-    # ghosts stay out of the solve, keep their place in each rank's output, and get the owner's
-    # values; the result is still the serial one (the first configuration above).
-    ghosts = GhostCellsGenerator(Input=arrays)
-    gt = T.fetch(T.rank_tag(ghosts))
-    ghost_flag = np.array(gt.CellData["vtkGhostType"]) if "vtkGhostType" in gt.CellData.keys() else np.zeros(0)
-    gc = T.centroids(gt)
-    grank = np.asarray(gt.CellData["Rank"]).astype(int)
-    gfirst = {r: int(np.argmax(grank == r)) for r in set(grank.tolist())}
-    gpatch = [i for i in range(len(gc)) if (ghost_flag[i] & 1) == 0 and
-              np.min([np.linalg.norm(gc[i] - A), np.linalg.norm(gc[i] - B)]) < 0.07]
-    gids = [v for i in gpatch for v in (int(grank[i]), i - gfirst[int(grank[i])])]
-    dg = T.parallel_solver(
-        simple.MaterialDeform(Input=ghosts, Selection=IDSelectionSource(IDs=gids, FieldType='CELL')))
-    dg.ShearStiffness = ['CELLS', 'Shear']
-    dg.BendingStiffness = ['POINTS', 'Bend']
-    dg.AnchorRotations = [0, 0, 1, 60, 1, 0, 0, -30]
-    dg.AnchorScales = [1.0, 1.3]
-    dg.PinnedAnchors = [0]
-    dg.OutputWeights = 1
-    og = T.fetch(dg)
-    gpm = T.match(T.keys(gt.Points), T.keys(ref["rest"]))
-    gcm = T.match(T.keys(gc), T.keys(ref["cent"]))
-    eg = T.relative_difference(np.array(og.Points, dtype=float), ref["X1"][gpm])
-    egw = T.relative_difference(np.array(og.CellData["BlendWeights"]), ref["W"][gcm])
-    g_in, g_out = T.cells_per_rank(ghosts, ranks), T.cells_per_rank(dg, ranks)
-    print(f"ghost cells: {int((ghost_flag & 1).sum())}; max relative difference {eg:.3e}, weights {egw:.3e}; "
-          f"cells per rank: input {g_in.tolist()} output {g_out.tolist()}")
-    check(int((ghost_flag & 1).sum()) > 0, "the ghost input has ghost cells")
-    check(eg < 1e-9 and egw < 1e-9, "with ghost cells: points (ghosts too) and weights equal the serial ones")
-    check(np.array_equal(np.array(og.CellData["AnchorId"]), ref["anchor"][gcm]), "ghost cells get their owner's AnchorId")
-    check(np.array_equal(g_in, g_out), "each rank keeps its ghost cells")
-    T.check_solver_in_use(dg)
-else:
-    print("skipped: the ghost-cell checks run on 2 ranks only")
+# With ghost cells (GhostCellsGenerator: each piece also holds a layer of its neighbour's cells):
+# ghosts stay out of the solve, keep their place in each rank's output, and get the owner's
+# values; the result is still the serial one (the first configuration above). On 3 ranks,
+# vtkGenerateGlobalIds leaves the sphere's seam copies apart and a ghost copy of a seam cell
+# uses one copy, its owner the other: the owner must still be found (a regression test).
+ghosts = GhostCellsGenerator(Input=arrays)
+gt = T.fetch(T.rank_tag(ghosts))
+ghost_flag = np.array(gt.CellData["vtkGhostType"]) if "vtkGhostType" in gt.CellData.keys() else np.zeros(0)
+gc = T.centroids(gt)
+grank = np.asarray(gt.CellData["Rank"]).astype(int)
+gfirst = {r: int(np.argmax(grank == r)) for r in set(grank.tolist())}
+gpatch = [i for i in range(len(gc)) if (ghost_flag[i] & 1) == 0 and
+          np.min([np.linalg.norm(gc[i] - A), np.linalg.norm(gc[i] - B)]) < 0.07]
+gids = [v for i in gpatch for v in (int(grank[i]), i - gfirst[int(grank[i])])]
+dg = T.parallel_solver(
+    simple.MaterialDeform(Input=ghosts, Selection=IDSelectionSource(IDs=gids, FieldType='CELL')))
+dg.ShearStiffness = ['CELLS', 'Shear']
+dg.BendingStiffness = ['POINTS', 'Bend']
+dg.AnchorRotations = [0, 0, 1, 60, 1, 0, 0, -30]
+dg.AnchorScales = [1.0, 1.3]
+dg.PinnedAnchors = [0]
+dg.OutputWeights = 1
+og = T.fetch(dg)
+gpm = T.match(T.keys(gt.Points), T.keys(ref["rest"]))
+gcm = T.match(T.keys(gc), T.keys(ref["cent"]))
+eg = T.relative_difference(np.array(og.Points, dtype=float), ref["X1"][gpm])
+egw = T.relative_difference(np.array(og.CellData["BlendWeights"]), ref["W"][gcm])
+g_in, g_out = T.cells_per_rank(ghosts, ranks), T.cells_per_rank(dg, ranks)
+print(f"ghost cells: {int((ghost_flag & 1).sum())}; max relative difference {eg:.3e}, weights {egw:.3e}; "
+      f"cells per rank: input {g_in.tolist()} output {g_out.tolist()}")
+check(int((ghost_flag & 1).sum()) > 0, "the ghost input has ghost cells")
+check(eg < 1e-9 and egw < 1e-9, "with ghost cells: points (ghosts too) and weights equal the serial ones")
+check(np.array_equal(np.array(og.CellData["AnchorId"]), ref["anchor"][gcm]), "ghost cells get their owner's AnchorId")
+check(np.array_equal(g_in, g_out), "each rank keeps its ghost cells")
+T.check_solver_in_use(dg)
 T.finish()
