@@ -247,6 +247,14 @@ Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const Spars
     });
   return rhs;
 }
+
+/// The message of a failed factorization of field `field` (0-based) of `numFields`.
+std::string laplacian_error(int field, int numFields, const std::string& error)
+{
+  return (numFields > 1 ? cat("blend-weight Laplacian of stiffness field ", field + 1, ": ")
+                        : std::string("blend-weight Laplacian: ")) +
+         error;
+}
 } // namespace
 
 Report blend_weights(int numFaces,
@@ -302,8 +310,7 @@ Report analyze_blend_weights(int numFaces,
     weight_laplacian(duals, bendings[0], anchorOfFace, numAnchors, activeFace, S.unknown, S.numUnknowns, S.firstRhs);
   if (!S.solver.analyzePattern(S.firstL))
   {
-    return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field 1: " : "blend-weight Laplacian: ") +
-                       S.solver.error());
+    return report.fail(laplacian_error(0, numFields, S.solver.error()));
   }
   if (counts)
   {
@@ -351,9 +358,7 @@ Report solve_blend_weights(const std::vector<DualEdge>& duals,
     }
     if (!S.solver.factorizeNumeric(L))
     {
-      return report.fail((numFields > 1 ? "blend-weight Laplacian of stiffness field " + std::to_string(c + 1) + ": "
-                                        : std::string("blend-weight Laplacian: ")) +
-                         S.solver.error());
+      return report.fail(laplacian_error(c, numFields, S.solver.error()));
     }
     if (aborted(fraction(0.7)))
     {

@@ -16,6 +16,16 @@
 
 namespace mdcore
 {
+namespace
+{
+/// `report` (its warnings kept) failed as the step `failed` did, or aborted.
+Report fail_step(Report report, const Report& failed, bool aborted)
+{
+  report.aborted = aborted || failed.aborted;
+  return report.fail(report.aborted ? std::string("aborted") : failed.error);
+}
+} // namespace
+
 Report MaterialDeformer::prepare(DeformProblem problem, const ProgressFunction& progress)
 {
   this->IsPrepared = false;
@@ -89,11 +99,7 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
   }
   Report report = weightAnalysis.get();
   report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
-  const auto fail = [&](const Report& failed) -> Report
-  {
-    report.aborted = aborted || failed.aborted;
-    return report.fail(report.aborted ? std::string("aborted") : failed.error);
-  };
+  const auto fail = [&](const Report& failed) { return fail_step(report, failed, aborted); };
   if (!report.ok || !at(analysisEnd))
   {
     return fail(report);
@@ -124,16 +130,8 @@ Report MaterialDeformer::prepare_weights_then_positions(const std::function<bool
   // is assembled, so that every rank holds one system at a time (measured in the README,
   // Distributed solve).
   Report report;
-  const auto fail = [&](const Report& failed) -> Report
-  {
-    report.aborted = failed.aborted;
-    return report.fail(failed.aborted ? std::string("aborted") : failed.error);
-  };
-  const auto stop = [&]() -> Report
-  {
-    report.aborted = true;
-    return report.fail("aborted");
-  };
+  const auto fail = [&](const Report& failed) { return fail_step(report, failed, false); };
+  const auto stop = [&]() { return fail_step(report, Report(), true); };
   {
     BlendWeightSystem weights;
     report = this->analyze_weights(weights, weightCounts);
