@@ -128,6 +128,20 @@ bool ScatterResult(vtkMultiProcessController* controller,
   // Rank 0: per rank, each field's tuples for the rank's points or cells.
   std::vector<double> send;
   std::vector<vtkIdType> lengths(static_cast<size_t>(ranks), 0), offsets(static_cast<size_t>(ranks), 0);
+  if (rank == 0)
+  {
+    // Sized once: at 1M faces a growing buffer's copies added 20 MB to rank 0's peak.
+    size_t total = 0;
+    for (int r = 0; r < ranks; ++r)
+    {
+      for (const Field& f : fields)
+      {
+        total += static_cast<size_t>(f.components) *
+                 (f.type == vtkDataObject::POINT ? A.pointOfRank[r] : A.cellOfRank[r]).size();
+      }
+    }
+    send.reserve(total);
+  }
   for (int r = 0; rank == 0 && r < ranks; ++r)
   {
     offsets[r] = static_cast<vtkIdType>(send.size());

@@ -3,6 +3,7 @@
 #include "DistributedSolver.h"
 
 #include "Messages.h"
+#include "Ordering.h"
 #include "SolverBackend.h"
 
 #ifdef MDCORE_HAVE_MUMPS
@@ -31,15 +32,69 @@ enum Op : int
 // MUMPS's JOB values.
 constexpr int JobInit = -1, JobFinish = -2, JobAnalyze = 1, JobFactorize = 2, JobSolve = 3;
 
-/// One MUMPS instance on this rank. On rank 0 it also keeps the centralized matrix: MUMPS reads
-/// the coordinates at analysis and again, with the values, at factorization.
+/// One MUMPS instance on this rank. On rank 0 it also holds, during a call, the centralized
+/// matrix (MUMPS reads the coordinates at analysis and again, with the values, at
+/// factorization; not at a solve) and the pivot order.
 struct Instance
 {
   DMUMPS_STRUC_C id{};
   MPI_Comm comm = MPI_COMM_NULL;
-  std::vector<MUMPS_INT> irn, jcn;
+  std::vector<MUMPS_INT> irn, jcn, position;
   std::vector<double> a;
 };
+
+/// Rank 0: the lower triangle of A as MUMPS's 1-based coordinates into `in` (with the values
+/// if `values`), sized exactly.
+void set_matrix(Instance& in, const SparseMatrix& A, bool values)
+{
+  size_t count = 0;
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+  {
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+    {
+      count += it.row() >= j ? 1 : 0;
+    }
+  }
+  in.irn.resize(count);
+  in.jcn.resize(count);
+  // A lower-triangular, compressed A's values are already in MUMPS's order: no copy.
+  const bool lowerOnly = A.isCompressed() && static_cast<Eigen::Index>(count) == A.nonZeros();
+  in.a.resize(values && !lowerOnly ? count : 0);
+  size_t p = 0;
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+  {
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+    {
+      if (it.row() >= j)
+      {
+        in.irn[p] = static_cast<MUMPS_INT>(it.row() + 1);
+        in.jcn[p] = static_cast<MUMPS_INT>(j + 1);
+        if (values && !lowerOnly)
+        {
+          in.a[p] = it.value();
+        }
+        ++p;
+      }
+    }
+  }
+  in.id.n = static_cast<MUMPS_INT>(A.rows());
+  in.id.nnz = static_cast<MUMPS_INT8>(count);
+  in.id.irn = in.irn.data();
+  in.id.jcn = in.jcn.data();
+  in.id.a = !values ? nullptr : lowerOnly ? const_cast<double*>(A.valuePtr()) : in.a.data();
+}
+
+/// Rank 0: frees what `set_matrix` and the pivot order took, once MUMPS has read them.
+void release_matrix(Instance& in)
+{
+  for (auto* v : { &in.irn, &in.jcn, &in.position })
+  {
+    std::vector<MUMPS_INT>().swap(*v);
+  }
+  std::vector<double>().swap(in.a);
+  in.id.irn = in.id.jcn = in.id.perm_in = nullptr;
+  in.id.a = nullptr;
+}
 
 std::map<int, std::unique_ptr<Instance>> Instances;
 MPI_Comm SessionComm = MPI_COMM_NULL;
@@ -73,7 +128,9 @@ void create_instance(MPI_Comm base, int key)
   in->id.icntl[2] = -1;
   in->id.icntl[3] = 0;
   in->id.icntl[4] = 0;
+  in->id.icntl[6] = 1; // the pivot order given in PERM_IN
   in->id.icntl[17] = 0;
+  in->id.icntl[27] = 1; // sequential analysis (PERM_IN needs it)
   in->id.icntl[19] = 0;
   in->id.icntl[20] = 0;
   Instances[key] = std::move(in);
@@ -162,28 +219,21 @@ public:
       create_instance(SessionComm, this->Key);
     }
     Instance& in = *Instances[this->Key];
-    in.irn.clear();
-    in.jcn.clear();
-    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    // The pivot order is the built-in backend's (ICNTL(7) = 1, sequential analysis): at 1M
+    // faces MUMPS's own (PORD, this Debian build's only one) took most of the preparation and
+    // the host's peak memory (README, Distributed solve).
+    const std::vector<int> position = ordering::fill_reducing_analysis(A).position;
+    in.position.assign(position.begin(), position.end());
+    for (MUMPS_INT& p : in.position)
     {
-      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
-      {
-        if (it.row() >= j)
-        {
-          in.irn.push_back(static_cast<MUMPS_INT>(it.row() + 1));
-          in.jcn.push_back(static_cast<MUMPS_INT>(j + 1));
-        }
-      }
+      ++p;
     }
-    in.a.assign(in.irn.size(), 0.0);
-    in.id.n = static_cast<MUMPS_INT>(A.rows());
-    in.id.nnz = static_cast<MUMPS_INT8>(in.irn.size());
-    in.id.irn = in.irn.data();
-    in.id.jcn = in.jcn.data();
-    in.id.a = in.a.data();
+    in.id.perm_in = in.position.data();
+    set_matrix(in, A, false);
     this->N = A.rows();
     announce(OpAnalyze, this->Key, 0);
     run(in, JobAnalyze);
+    release_matrix(in);
     return mumps_error(in, "analysis");
   }
 
@@ -194,19 +244,10 @@ public:
       return "the distributed solver (MUMPS) can only be used during a parallel execution";
     }
     Instance& in = *Instances[this->Key];
-    size_t p = 0;
-    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
-    {
-      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
-      {
-        if (it.row() >= j)
-        {
-          in.a[p++] = it.value();
-        }
-      }
-    }
+    set_matrix(in, A, true);
     announce(OpFactorize, this->Key, 0);
     run(in, JobFactorize);
+    release_matrix(in);
     std::string error = mumps_error(in, "factorization");
     if (error.empty() && in.id.infog[11] > 0)
     {
