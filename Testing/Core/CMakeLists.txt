@@ -65,3 +65,28 @@ if (VALGRIND_EXECUTABLE AND MATERIALDEFORM_SANITIZE STREQUAL "OFF")
             "--gtest_filter=-DragSolver.Fig9SolversAgreeWithBruteForce:DragSolver.Deterministic:SparseSPDSolver/SolverTest.NumericRefactorizationReusesTheAnalysis/*:Parallel.PrepareAndUpdateAreBitwiseRepeatableAndAgreeAcrossThreadCounts:Parallel.DragIsBitwiseRepeatableAndAgreesAcrossThreadCounts")
   set_tests_properties(Core.Valgrind PROPERTIES LABELS Valgrind TIMEOUT 1800)
 endif ()
+
+# The MUMPS backend under mpiexec without ParaView (TestDistributedSolver.cxx): on 2 and 3 ranks
+# (oversubscribed), against the built-in backend, a MUMPS error on the MPI path, and the
+# instances' lifetime on every rank. Listed and skipped (77) in a build without MUMPS; not in
+# sanitized builds (OpenMPI's own allocations are not leak-clean).
+find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+foreach (ranks 2 3)
+  set(test Core.DistributedSolver.np${ranks})
+  if (MATERIALDEFORM_HAVE_MUMPS AND MPIEXEC_EXECUTABLE AND MATERIALDEFORM_SANITIZE STREQUAL "OFF")
+    if (NOT TARGET DistributedSolverTests)
+      find_package(MPI COMPONENTS C REQUIRED)
+      add_executable(DistributedSolverTests TestDistributedSolver.cxx)
+      target_compile_definitions(DistributedSolverTests PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+      target_link_libraries(DistributedSolverTests PRIVATE MaterialDeformCore GTest::gtest MPI::MPI_C)
+    endif ()
+    add_test(NAME ${test}
+      COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np ${ranks}
+              "$<TARGET_FILE:DistributedSolverTests>")
+    # A rank left in a collective hangs: the timeout fails it.
+    set_tests_properties(${test} PROPERTIES TIMEOUT 120)
+  else ()
+    add_test(NAME ${test} COMMAND sh -c "echo 'skipped: this build has no MUMPS (MATERIALDEFORM_MUMPS)'; exit 77")
+    set_tests_properties(${test} PROPERTIES SKIP_RETURN_CODE 77)
+  endif ()
+endforeach ()
