@@ -35,6 +35,7 @@
 #include "vtkMaterialDeformAdapter.h"
 
 #include "DistributedSolver.h"
+#include "LargeBuffer.h"
 
 #include "vtkCellData.h"
 #include "vtkCommunicator.h"
@@ -50,9 +51,6 @@
 #include "vtkSelectionNode.h"
 #include "vtkUnsignedCharArray.h"
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #ifdef MATERIALDEFORM_HAVE_MUMPS
 #include "vtkMPI.h"
 #include "vtkMPICommunicator.h"
@@ -208,11 +206,9 @@ int DeformState::Prepare(vtkObject* self,
       status = steps.aborted() ? 2 : 0;
     }
   }
-#ifdef __GLIBC__
   // The preparation's freed analysis buffers back to the system before the solves allocate
   // theirs: at 1M faces on 2 ranks, 70 MB of rank 0's resident set (README, Distributed solve).
-  malloc_trim(0);
-#endif
+  mdcore::release_free_memory();
   int message[2] = { status, numAnchors };
   controller->Broadcast(message, 2, 0);
   numAnchors = message[1];

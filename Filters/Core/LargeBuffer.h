@@ -16,6 +16,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace mdcore
 {
@@ -38,6 +41,16 @@ inline void advise_huge_pages(const void* p, std::size_t bytes)
 #else
   (void)p;
   (void)bytes;
+#endif
+}
+
+/// Returns the allocator's free memory to the system (glibc: malloc_trim; elsewhere nothing).
+/// Memory freed on another thread stays in that thread's malloc arena, where this thread's
+/// allocations cannot reuse it; a phase that frees much of it can hand it back before the next.
+inline void release_free_memory()
+{
+#if defined(__GLIBC__)
+  malloc_trim(0);
 #endif
 }
 

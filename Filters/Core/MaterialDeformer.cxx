@@ -1,5 +1,6 @@
 #include "MaterialDeformer.h"
 #include "Messages.h"
+#include "LargeBuffer.h"
 #include "Parallel.h"
 #include "ProblemValidation.h"
 
@@ -108,6 +109,10 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
   {
     return fail(positions);
   }
+  // The two analyses freed their temporaries into two threads' malloc arenas, and the numeric
+  // phase here cannot reuse the other thread's: at 1M faces 2 threads then peaked 10 % above 1
+  // thread, 2.6 % after this, for about 10 % more preparation time (README, Threads).
+  release_free_memory();
   const Report solved = this->solve_weights(
     weights, [&](double f) { return at(analysisEnd + (weightsEnd - analysisEnd) * f); }, weightCounts);
   if (!solved.ok)
