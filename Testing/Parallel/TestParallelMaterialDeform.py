@@ -44,13 +44,21 @@ else:
     print("patch cells by rank:", np.bincount(rank[patch], minlength=T.number_of_ranks()))
 selection = IDSelectionSource(IDs=ids, FieldType='CELL')
 
-d = T.parallel_solver(simple.MaterialDeform(Input=arrays, Selection=selection))
-d.ShearStiffness = ['CELLS', 'Shear']
-d.BendingStiffness = ['POINTS', 'Bend']
-d.AnchorRotations = [0, 0, 1, 60, 1, 0, 0, -30]
-d.AnchorScales = [1.0, 1.3]
-d.PinnedAnchors = [0]
-d.OutputWeights = 1
+
+
+def configured(inp, sel):
+    """MaterialDeform of inp with the test's stiffness arrays, rotations, scales and pin."""
+    f = T.parallel_solver(simple.MaterialDeform(Input=inp, Selection=sel))
+    f.ShearStiffness = ['CELLS', 'Shear']
+    f.BendingStiffness = ['POINTS', 'Bend']
+    f.AnchorRotations = [0, 0, 1, 60, 1, 0, 0, -30]
+    f.AnchorScales = [1.0, 1.3]
+    f.PinnedAnchors = [0]
+    f.OutputWeights = 1
+    return f
+
+
+d = configured(arrays, selection)
 out1 = T.fetch(d)
 X1 = np.array(out1.Points, dtype=float)
 anchor = np.array(out1.CellData["AnchorId"])
@@ -115,14 +123,7 @@ gfirst = {r: int(np.argmax(grank == r)) for r in set(grank.tolist())}
 gpatch = [i for i in range(len(gc)) if (ghost_flag[i] & 1) == 0 and
           np.min([np.linalg.norm(gc[i] - A), np.linalg.norm(gc[i] - B)]) < 0.07]
 gids = [v for i in gpatch for v in (int(grank[i]), i - gfirst[int(grank[i])])]
-dg = T.parallel_solver(
-    simple.MaterialDeform(Input=ghosts, Selection=IDSelectionSource(IDs=gids, FieldType='CELL')))
-dg.ShearStiffness = ['CELLS', 'Shear']
-dg.BendingStiffness = ['POINTS', 'Bend']
-dg.AnchorRotations = [0, 0, 1, 60, 1, 0, 0, -30]
-dg.AnchorScales = [1.0, 1.3]
-dg.PinnedAnchors = [0]
-dg.OutputWeights = 1
+dg = configured(ghosts, IDSelectionSource(IDs=gids, FieldType='CELL'))
 og = T.fetch(dg)
 gpm = T.match(T.keys(gt.Points), T.keys(ref["rest"]))
 gcm = T.match(T.keys(gc), T.keys(ref["cent"]))
