@@ -86,7 +86,8 @@ foreach (ranks 2 3)
     # A rank left in a collective hangs: the timeout fails it.
     set_tests_properties(${test} PROPERTIES TIMEOUT 120)
   else ()
-    add_test(NAME ${test} COMMAND sh -c "echo 'skipped: this build has no MUMPS (MATERIALDEFORM_MUMPS)'; exit 77")
+    add_test(NAME ${test}
+      COMMAND sh -c "echo 'skipped: needs MUMPS (MATERIALDEFORM_MUMPS) and mpiexec, and a build without sanitizers'; exit 77")
     set_tests_properties(${test} PROPERTIES SKIP_RETURN_CODE 77)
   endif ()
 endforeach ()
