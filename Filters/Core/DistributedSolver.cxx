@@ -34,12 +34,12 @@ constexpr int JobInit = -1, JobFinish = -2, JobAnalyze = 1, JobFactorize = 2, Jo
 
 /// One MUMPS instance on this rank. On rank 0 it also holds, during a call, the centralized
 /// matrix (MUMPS reads the coordinates at analysis and again, with the values, at
-/// factorization; not at a solve) and the pivot order.
+/// factorization; not at a solve).
 struct Instance
 {
   DMUMPS_STRUC_C id{};
   MPI_Comm comm = MPI_COMM_NULL;
-  std::vector<MUMPS_INT> irn, jcn, position;
+  std::vector<MUMPS_INT> irn, jcn;
   std::vector<double> a;
 };
 
@@ -84,10 +84,10 @@ void set_matrix(Instance& in, const SparseMatrix& A, bool values)
   in.id.a = !values ? nullptr : lowerOnly ? const_cast<double*>(A.valuePtr()) : in.a.data();
 }
 
-/// Rank 0: frees what `set_matrix` and the pivot order took, once MUMPS has read them.
+/// Rank 0: frees what `set_matrix` took, once MUMPS has read it.
 void release_matrix(Instance& in)
 {
-  for (auto* v : { &in.irn, &in.jcn, &in.position })
+  for (auto* v : { &in.irn, &in.jcn })
   {
     std::vector<MUMPS_INT>().swap(*v);
   }
@@ -222,13 +222,12 @@ public:
     // The pivot order is the built-in backend's (ICNTL(7) = 1, sequential analysis): at 1M
     // faces MUMPS's own (PORD, this Debian build's only one) took most of the preparation and
     // the host's peak memory (README, Distributed solve).
-    const std::vector<int> position = ordering::fill_reducing_analysis(A).position;
-    in.position.assign(position.begin(), position.end());
-    for (MUMPS_INT& p : in.position)
+    std::vector<MUMPS_INT> position;
+    for (const int p : ordering::fill_reducing_analysis(A).position)
     {
-      ++p;
+      position.push_back(static_cast<MUMPS_INT>(p + 1));
     }
-    in.id.perm_in = in.position.data();
+    in.id.perm_in = position.data();
     set_matrix(in, A, false);
     this->N = A.rows();
     announce(OpAnalyze, this->Key, 0);
