@@ -10,9 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
-#include <future>
 #include <thread>
 
 namespace mdcore
@@ -91,14 +89,10 @@ Report MaterialDeformer::prepare_weights_and_positions(const ProgressFunction& p
   // progress callback is only ever called from this thread). thread_count() is 1 in the fuzz
   // build (MDCORE_SERIAL), so a run's coverage is reproducible.
   BlendWeightSystem weights;
-  std::future<Report> weightAnalysis = std::async(thread_count() > 1 ? std::launch::async : std::launch::deferred,
-    [&]() { return this->analyze_weights(weights, weightCounts); });
-  Report positions = this->analyze_positions();
-  while (weightAnalysis.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
-  {
-    at(0.5 * analysisEnd);
-  }
-  Report report = weightAnalysis.get();
+  Report report, positions;
+  run_concurrently([&]() { report = this->analyze_weights(weights, weightCounts); },
+    [&]() { positions = this->analyze_positions(); },
+    [&]() { at(0.5 * analysisEnd); });
   report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
   const auto fail = [&](const Report& failed) { return fail_step(report, failed, aborted); };
   if (!report.ok || !at(analysisEnd))

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -154,5 +156,40 @@ void parallel_tasks(int count, const std::function<void(int)>& task)
 void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b)
 {
   parallel_tasks(2, [&](int i) { i == 0 ? a() : b(); });
+}
+
+void run_concurrently(const std::function<void()>& background,
+  const std::function<void()>& foreground,
+  const std::function<void()>& wait)
+{
+#ifdef MDCORE_THREADED
+  const int threads = thread_count();
+  if (threads > 1)
+  {
+    // Both threads inside the arena: outside it, the second thread would run alongside the
+    // arena's worker while the first one's loops kept that worker busy (3 threads on 2 cores:
+    // at 1M faces the two analyses of a preparation took 30-40 % longer each; README, Threads).
+    const std::shared_ptr<tbb::task_arena> arena = arena_for(threads);
+    std::future<void> done = std::async(std::launch::async, [&]() { arena->execute(background); });
+    try
+    {
+      arena->execute(foreground);
+    }
+    catch (...)
+    {
+      done.wait();
+      throw;
+    }
+    while (done.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout)
+    {
+      wait();
+    }
+    done.get();
+    return;
+  }
+#endif
+  (void)wait;
+  background();
+  foreground();
 }
 } // namespace mdcore

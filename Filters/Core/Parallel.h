@@ -49,4 +49,13 @@ void parallel_tasks(int count, const std::function<void(int)>& task);
 
 /// Runs a and b, concurrently when there is more than one thread.
 void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b);
+
+/// Runs `background` on another thread while this thread runs `foreground`, then calls
+/// `wait` on this thread (about every 50 ms) until `background` is done; with one thread,
+/// background then foreground on this thread. Both count against thread_count(): their own
+/// loops share the workers of parallel_tasks(), so the cores are never oversubscribed.
+/// Exceptions propagate (foreground's first).
+void run_concurrently(const std::function<void()>& background,
+  const std::function<void()>& foreground,
+  const std::function<void()>& wait);
 } // namespace mdcore

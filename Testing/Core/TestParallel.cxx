@@ -9,7 +9,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <stdexcept>
+#include <thread>
 
 using namespace mdtest;
 
@@ -105,6 +108,73 @@ Outcome run_at(int threads, TorusProblem& torus)
   return o;
 }
 } // namespace
+
+TEST(Parallel, ConcurrentJobsShareTheThreadBudget)
+{
+  // A serial background job and a foreground job of parallel tasks: at most thread_count()
+  // of them run at any time (outside the pool, the background thread ran beside the pool's
+  // worker: 3 threads on 2).
+  for (int threads : { 1, 2 })
+  {
+    ThreadCount count(threads);
+    std::atomic<int> active{ 0 }, most{ 0 };
+    const auto busy = [&](std::chrono::milliseconds how_long)
+    {
+      const int now = ++active;
+      int seen = most.load();
+      while (now > seen && !most.compare_exchange_weak(seen, now))
+      {
+      }
+      std::this_thread::sleep_for(how_long);
+      --active;
+    };
+    const std::thread::id caller = std::this_thread::get_id();
+    int waits = 0;
+    bool backgroundRan = false, foregroundAfterBackground = false;
+    mdcore::run_concurrently(
+      [&]()
+      {
+        busy(std::chrono::milliseconds(150));
+        backgroundRan = true;
+      },
+      [&]()
+      {
+        foregroundAfterBackground = backgroundRan;
+        mdcore::parallel_tasks(20, [&](int) { busy(std::chrono::milliseconds(5)); });
+      },
+      [&]()
+      {
+        EXPECT_EQ(std::this_thread::get_id(), caller);
+        ++waits;
+      });
+    EXPECT_TRUE(backgroundRan);
+    EXPECT_LE(most.load(), mdcore::threading_available() ? threads : 1) << threads << " threads";
+    if (threads == 1 || !mdcore::threading_available())
+    {
+      EXPECT_TRUE(foregroundAfterBackground); // one thread: background first, then foreground
+      EXPECT_EQ(waits, 0);
+    }
+    else
+    {
+      EXPECT_EQ(most.load(), 2); // and both ran at once
+    }
+  }
+  // An exception in either job reaches the caller, after both are done.
+  ThreadCount count(2);
+  std::atomic<bool> finished{ false };
+  EXPECT_THROW(mdcore::run_concurrently(
+                 [&]()
+                 {
+                   std::this_thread::sleep_for(std::chrono::milliseconds(30));
+                   finished = true;
+                 },
+                 []() { throw std::runtime_error("foreground"); },
+                 []() {}),
+    std::runtime_error);
+  EXPECT_TRUE(finished.load());
+  EXPECT_THROW(
+    mdcore::run_concurrently([]() { throw std::runtime_error("background"); }, []() {}, []() {}), std::runtime_error);
+}
 
 TEST(Parallel, ChunksCoverTheRangeOnceInFixedPieces)
 {
