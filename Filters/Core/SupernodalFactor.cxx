@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 
 namespace mdcore
 {
@@ -158,6 +159,34 @@ void SupernodalFactor::split_tree()
   }
   std::sort(candidates.begin(), candidates.end());
   std::sort(T.top.begin(), T.top.end());
+  // Levels: 1 + the highest level of a supernode's top children, 0 without (T.top is increasing,
+  // and a postorder puts children first).
+  std::vector<int> level(static_cast<size_t>(ns), -1);
+  int numLevels = 0;
+  for (const int J : T.top)
+  {
+    for (int C = childHead[J]; C >= 0; C = childNext[C])
+    {
+      level[J] = std::max(level[J], level[C] + 1);
+    }
+    level[J] = std::max(level[J], 0);
+    numLevels = std::max(numLevels, level[J] + 1);
+  }
+  T.levelStart.assign(static_cast<size_t>(numLevels) + 1, 0);
+  for (const int J : T.top)
+  {
+    ++T.levelStart[static_cast<size_t>(level[J]) + 1];
+  }
+  for (int l = 0; l < numLevels; ++l)
+  {
+    T.levelStart[l + 1] += T.levelStart[l];
+  }
+  T.byLevel.resize(T.top.size());
+  std::vector<int> fill(T.levelStart.begin(), T.levelStart.end() - 1);
+  for (const int J : T.top)
+  {
+    T.byLevel[static_cast<size_t>(fill[level[J]]++)] = J;
+  }
   for (const int R : candidates)
   {
     T.first.push_back(firstOf[R]);
@@ -331,7 +360,7 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
   {
     this->value.reset(static_cast<size_t>(this->valueStart.back())); // untouched until used
   }
-  std::vector<int> map(static_cast<size_t>(n));
+  const std::unique_ptr<int[]> map(new int[static_cast<size_t>(std::max(n, 1))]); // see factor_range
   std::vector<int> next(static_cast<size_t>(ns), -1), nextRow(static_cast<size_t>(ns), 0);
   PendingUpdates pending(ns, next.data(), nextRow.data());
   this->inverseDiagonal.resize(static_cast<size_t>(n));
@@ -341,7 +370,7 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
   const TreeSplit& T = this->split;
   if (T.empty() || thread_count() == 1)
   {
-    ok = this->factor_range(0, ns - 1, lower, K, pending, map, minPivot, maxPivot);
+    ok = this->factor_range(0, ns - 1, lower, K, pending, map.get(), minPivot, maxPivot);
   }
   else
   {
@@ -359,8 +388,9 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
       [&](int t)
       {
         PendingUpdates local(ns, next.data(), nextRow.data());
-        std::vector<int> localMap(static_cast<size_t>(n));
-        subtreeOk[t] = this->factor_range(T.first[t], T.last[t], lower, K, local, localMap, minPivots[t], maxPivots[t]);
+        const std::unique_ptr<int[]> localMap(new int[static_cast<size_t>(n)]);
+        subtreeOk[t] =
+          this->factor_range(T.first[t], T.last[t], lower, K, local, localMap.get(), minPivots[t], maxPivots[t]);
         // Only the lists of top supernodes outlive the task.
         heads[t].resize(T.top.size());
         for (size_t i = 0; i < T.top.size(); ++i)
@@ -393,9 +423,9 @@ std::string SupernodalFactor::numeric(const SparseMatrix& A)
         pending.head[J] = listHead;
       }
     }
-    for (size_t i = 0; ok && i < T.top.size(); ++i)
+    for (int l = 0; ok && l + 1 < static_cast<int>(T.levelStart.size()); ++l)
     {
-      ok = this->factor_top(T.top[i], lower, K, pending, map, minPivot, maxPivot);
+      ok = this->factor_top_level(l, lower, K, pending, map.get(), minPivot, maxPivot);
     }
   }
   if (!ok)
@@ -416,7 +446,7 @@ bool SupernodalFactor::factor_range(int first,
   const Csc& lower,
   const kernels::FactorTable& K,
   PendingUpdates& pending,
-  std::vector<int>& map,
+  int* map,
   double& minPivot,
   double& maxPivot)
 {
@@ -437,13 +467,52 @@ bool SupernodalFactor::factor_range(int first,
   return true;
 }
 
+bool SupernodalFactor::factor_top_level(int level,
+  const Csc& lower,
+  const kernels::FactorTable& K,
+  PendingUpdates& pending,
+  int* map,
+  double& minPivot,
+  double& maxPivot)
+{
+  const TreeSplit& T = this->split;
+  const int begin = T.levelStart[level], count = T.levelStart[level + 1] - begin;
+  if (count == 1)
+  {
+    return this->factor_top(T.byLevel[begin], lower, K, pending, map, minPivot, maxPivot, nullptr);
+  }
+  std::vector<std::vector<std::pair<int, int>>> pushes(static_cast<size_t>(count));
+  std::vector<double> minPivots(static_cast<size_t>(count), INFINITY), maxPivots(static_cast<size_t>(count), 0.0);
+  std::vector<char> ok(static_cast<size_t>(count), 0);
+  parallel_tasks(count,
+    [&](int i)
+    {
+      const std::unique_ptr<int[]> localMap(new int[static_cast<size_t>(this->size)]);
+      ok[i] = this->factor_top(
+        T.byLevel[begin + i], lower, K, pending, localMap.get(), minPivots[i], maxPivots[i], &pushes[i]);
+    });
+  bool allOk = true;
+  for (int i = 0; i < count; ++i)
+  {
+    allOk = allOk && ok[i];
+    minPivot = std::min(minPivot, minPivots[i]);
+    maxPivot = std::max(maxPivot, maxPivots[i]);
+    for (const auto& [D, target] : pushes[i])
+    {
+      pending.push(D, target);
+    }
+  }
+  return allOk;
+}
+
 bool SupernodalFactor::factor_top(int J,
   const Csc& lower,
   const kernels::FactorTable& K,
   PendingUpdates& pending,
-  std::vector<int>& map,
+  int* map,
   double& minPivot,
-  double& maxPivot)
+  double& maxPivot,
+  std::vector<std::pair<int, int>>* later)
 {
   this->assemble(J, lower, map);
   const int f = this->super[J], l = this->super[J + 1];
@@ -514,14 +583,14 @@ bool SupernodalFactor::factor_top(int J,
     pending.nextRow[u.D] = u.p2;
     if (u.p2 < rD)
     {
-      pending.push(u.D, this->columnSuper[rowsD[u.p2]]);
+      pending.push(u.D, this->columnSuper[rowsD[u.p2]], later);
     }
   }
-  return this->factor_block(J, K, pending, minPivot, maxPivot, true);
+  return this->factor_block(J, K, pending, minPivot, maxPivot, true, later);
 }
 
 /// Supernode J's block <- A's entries in its columns; map[i] <- the block row of row i.
-void SupernodalFactor::assemble(int J, const Csc& lower, std::vector<int>& map)
+void SupernodalFactor::assemble(int J, const Csc& lower, int* map)
 {
   const int f = this->super[J], l = this->super[J + 1], s = l - f;
   const int* rowsJ = this->rows.data() + this->rowStart[J];
@@ -547,7 +616,7 @@ void SupernodalFactor::assemble(int J, const Csc& lower, std::vector<int>& map)
 void SupernodalFactor::update(int J,
   int D,
   const kernels::FactorTable& K,
-  const std::vector<int>& map,
+  const int* map,
   PendingUpdates& pending,
   std::vector<double>& work)
 {
@@ -590,7 +659,8 @@ bool SupernodalFactor::factor_block(int J,
   PendingUpdates& pending,
   double& minPivot,
   double& maxPivot,
-  bool rowsInParallel)
+  bool rowsInParallel,
+  std::vector<std::pair<int, int>>* later)
 {
   const int f = this->super[J], s = this->super[J + 1] - f;
   const int* rowsJ = this->rows.data() + this->rowStart[J];
@@ -622,7 +692,7 @@ bool SupernodalFactor::factor_block(int J,
       K.solve_right_transposed(r - s, s, LJ, LJ + s, r);
     }
     pending.nextRow[J] = s;
-    pending.push(J, this->columnSuper[rowsJ[s]]);
+    pending.push(J, this->columnSuper[rowsJ[s]], later);
   }
   return true;
 }

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mdcore
@@ -50,11 +51,25 @@ struct PendingUpdates
     this->next[D] = this->head[target];
     this->head[target] = D;
   }
+  /// push(D, target) now, or appended to `later` (non-null) for the caller to push in order:
+  /// top supernodes factored concurrently must not push onto a shared list.
+  void push(int D, int target, std::vector<std::pair<int, int>>* later)
+  {
+    if (later)
+    {
+      later->emplace_back(D, target);
+    }
+    else
+    {
+      this->push(D, target);
+    }
+  }
 };
 
 /// Independent subtrees of the supernodal elimination tree, for the threads (Parallel.h): the
 /// factorization and the solves run each subtree as one task, then the rest (the "top": every
-/// ancestor of a subtree, the separators of nested dissection) on one thread. Chosen from the
+/// ancestor of a subtree, the separators of nested dissection) level by level, the supernodes
+/// of a level concurrently and each one's rows in chunks. Chosen from the
 /// pattern alone by splitting the heaviest subtree until each holds at most 1/32 of the work,
 /// so the same split serves every thread count (results agree bitwise between 2 and more
 /// threads).
@@ -62,6 +77,9 @@ struct TreeSplit
 {
   std::vector<int> first, last; ///< subtree t: supernodes [first[t], last[t]] (postorder; last: its root)
   std::vector<int> top;         ///< the other supernodes, increasing
+  /// The top by levels: level l is byLevel[levelStart[l]..levelStart[l+1]), increasing; a
+  /// supernode's top descendants are all on lower levels, so one level's are independent.
+  std::vector<int> levelStart, byLevel;
   int numTopColumns = 0;
   std::vector<int> topColumn; ///< slot -> column of the top supernodes, increasing
   /// rows, except that subtree t's rows in the top are n + t numTopColumns + slot: its forward
@@ -105,28 +123,40 @@ private:
   void lay_out_values();
   void split_tree();
   /// Assembles, updates and factors the supernodes J of one subtree [first, last] (or the
-  /// whole factor). pending: the lists, map: n scratch. false if a pivot block fails.
+  /// whole factor). pending: the lists, map: n scratch (uninitialized: a supernode's rows are
+  /// written before they are read). false if a pivot block fails.
   bool factor_range(int first,
     int last,
     const Csc& lower,
     const kernels::FactorTable& K,
     PendingUpdates& pending,
-    std::vector<int>& map,
+    int* map,
     double& minPivot,
     double& maxPivot);
-  void assemble(int J, const Csc& lower, std::vector<int>& map);
+  void assemble(int J, const Csc& lower, int* map);
   void update(int J,
     int D,
     const kernels::FactorTable& K,
-    const std::vector<int>& map,
+    const int* map,
     PendingUpdates& pending,
     std::vector<double>& work);
+  /// later: see PendingUpdates::push.
   bool factor_block(int J,
     const kernels::FactorTable& K,
     PendingUpdates& pending,
     double& minPivot,
     double& maxPivot,
-    bool rowsInParallel = false);
+    bool rowsInParallel = false,
+    std::vector<std::pair<int, int>>* later = nullptr);
+  /// The supernodes of top level `level` (TreeSplit), concurrently; their pushes onto the
+  /// pending lists follow in the level's order, so the lists do not depend on the schedule.
+  bool factor_top_level(int level,
+    const Csc& lower,
+    const kernels::FactorTable& K,
+    PendingUpdates& pending,
+    int* map,
+    double& minPivot,
+    double& maxPivot);
   /// factor_range of one top supernode with its block's rows cut into fixed chunks (Parallel.h):
   /// each chunk applies every pending update (in list order) to its own rows, then the rows
   /// below the diagonal block are solved by chunks too. The pending lists move on after.
@@ -134,9 +164,10 @@ private:
     const Csc& lower,
     const kernels::FactorTable& K,
     PendingUpdates& pending,
-    std::vector<int>& map,
+    int* map,
     double& minPivot,
-    double& maxPivot);
+    double& maxPivot,
+    std::vector<std::pair<int, int>>* later);
 };
 } // namespace supernodal
 } // namespace mdcore

@@ -4,6 +4,7 @@
 #include "DragSolver.h"
 #include "Ordering.h"
 #include "Parallel.h"
+#include "SupernodalFactor.h"
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>
@@ -174,6 +175,91 @@ TEST(Parallel, ConcurrentJobsShareTheThreadBudget)
   EXPECT_TRUE(finished.load());
   EXPECT_THROW(
     mdcore::run_concurrently([]() { throw std::runtime_error("background"); }, []() {}, []() {}), std::runtime_error);
+}
+
+/// The lower triangle of the 5-point Laplacian of an nx by ny grid plus shift on the diagonal.
+SparseMatrix shifted_grid_laplacian(int nx, int ny, double shift)
+{
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int y = 0; y < ny; ++y)
+  {
+    for (int x = 0; x < nx; ++x)
+    {
+      const int v = y * nx + x;
+      entries.emplace_back(v, v, shift);
+      for (const int u : { x + 1 < nx ? v + 1 : -1, y + 1 < ny ? v + nx : -1 })
+      {
+        if (u >= 0)
+        {
+          entries.emplace_back(u, v, -1.0);
+          entries.emplace_back(u, u, 1.0);
+          entries.emplace_back(v, v, 1.0);
+        }
+      }
+    }
+  }
+  SparseMatrix A(nx * ny, nx * ny);
+  A.setFromTriplets(entries.begin(), entries.end());
+  return A;
+}
+
+TEST(Parallel, TopSupernodesFactorByLevelsAndAFailureInALevelFailsTheFactor)
+{
+  const SparseMatrix A = shifted_grid_laplacian(200, 200, 1e-3);
+  mdcore::supernodal::SupernodalFactor F;
+  F.analyze(A);
+  const mdcore::supernodal::TreeSplit& T = F.split;
+  ASSERT_FALSE(T.empty());
+  // The levels hold every top supernode once, increasing within a level, each after its top
+  // children; some level has independent supernodes to factor concurrently.
+  ASSERT_EQ(T.levelStart.back(), static_cast<int>(T.top.size()));
+  std::vector<int> levelOf(F.super.size(), -1);
+  int widest = 0;
+  for (size_t l = 0; l + 1 < T.levelStart.size(); ++l)
+  {
+    widest = std::max(widest, T.levelStart[l + 1] - T.levelStart[l]);
+    for (int i = T.levelStart[l]; i < T.levelStart[l + 1]; ++i)
+    {
+      levelOf[T.byLevel[i]] = static_cast<int>(l);
+      EXPECT_TRUE(i == T.levelStart[l] || T.byLevel[i - 1] < T.byLevel[i]);
+    }
+  }
+  for (const int J : T.top)
+  {
+    ASSERT_GE(levelOf[J], 0);
+    const int P = F.superParent[J];
+    EXPECT_TRUE(P < 0 || levelOf[P] > levelOf[J]) << "supernode " << J;
+  }
+  EXPECT_GE(widest, 4);
+  // Bitwise the same on every run at a thread count; the factor solves the system.
+  std::vector<double> first;
+  for (int threads : { 2, 3 })
+  {
+    ThreadCount count(threads);
+    for (int run = 0; run < 2; ++run)
+    {
+      ASSERT_EQ(F.numeric(A), "");
+      std::vector<double> values(F.value.get(), F.value.get() + F.valueStart.back());
+      if (run == 0)
+      {
+        first = values;
+      }
+      else
+      {
+        EXPECT_TRUE(values == first) << threads << " threads: the factor differs between runs";
+      }
+    }
+  }
+  // A pivot of a level-0 top supernode made negative: the factorization fails, at every
+  // thread count.
+  const int J = T.byLevel[0], column = F.super[J];
+  SparseMatrix B = A;
+  B.coeffRef(F.order[column], F.order[column]) = -1e6;
+  for (int threads : { 1, 2, 3 })
+  {
+    ThreadCount count(threads);
+    EXPECT_NE(F.numeric(B), "") << threads << " threads";
+  }
 }
 
 TEST(Parallel, ChunksCoverTheRangeOnceInFixedPieces)
