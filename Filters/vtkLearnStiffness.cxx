@@ -22,6 +22,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include "LearnStiffness.h"
+#include "Parallel.h"
 
 #include <algorithm>
 #include <array>
@@ -564,12 +565,9 @@ bool vtkLearnStiffness::BeginLearner(Pass& pass)
   options.percentile = this->Percentile;
   options.epsilon = this->Epsilon;
   options.anisotropic = this->Anisotropic;
-  if (std::string(vtkSMPTools::GetBackend()) != "Sequential")
-  {
-    options.parallelFor =
-      [](Eigen::Index n, Eigen::Index grain, const std::function<void(Eigen::Index, Eigen::Index)>& body)
-    { vtkSMPTools::For(0, n, grain, [&body](vtkIdType begin, vtkIdType end) { body(begin, end); }); };
-  }
+  // The core's loops use as many threads as ParaView's SMP tools are configured for
+  // (MDCORE_NUM_THREADS overrides it).
+  mdcore::set_thread_count(vtkSMPTools::GetEstimatedNumberOfThreads());
   const std::vector<long long> labels(I.tris.cellOfTriangle.begin(), I.tris.cellOfTriangle.end());
   const mdcore::Report report = I.learner.begin(pass.rest, I.learnFaces, options, labels);
   if (!report.ok)

@@ -1,6 +1,7 @@
 #include "LearnStiffness.h"
 
 #include "Messages.h"
+#include "Parallel.h"
 #include "Stiffness.h"
 
 #include <Eigen/Geometry>
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 namespace mdcore
 {
@@ -177,41 +177,6 @@ Eigen::VectorXd point_bending(const std::vector<DualEdge>& duals,
   return (count.array() > 0).select(sum.array() / count.array().max(1.0), 1.0).matrix();
 }
 
-void parallel_for(Eigen::Index n,
-  int threads,
-  Eigen::Index grain,
-  const std::function<void(Eigen::Index, Eigen::Index)>& body)
-{
-  if (n <= 0)
-  {
-    return;
-  }
-#ifdef MDCORE_SERIAL // the fuzz build: one thread, so a run's coverage (and result) is reproducible
-  Eigen::Index workers = 1;
-  (void)threads;
-#else
-  Eigen::Index workers = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-#endif
-  workers = std::min<Eigen::Index>(workers, std::max<Eigen::Index>(1, n / std::max<Eigen::Index>(grain, 1)));
-  if (workers <= 1)
-  {
-    body(0, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<size_t>(workers - 1));
-  const auto chunk = [&](Eigen::Index w) { return n * w / workers; };
-  for (Eigen::Index w = 1; w < workers; ++w)
-  {
-    pool.emplace_back(body, chunk(w), chunk(w + 1));
-  }
-  body(0, chunk(1));
-  for (std::thread& t : pool)
-  {
-    t.join();
-  }
-}
-
 Report StiffnessLearner::begin(const Points& V,
   const Faces& F,
   const LearnOptions& options,
@@ -335,18 +300,10 @@ Report StiffnessLearner::add_pose(const Points& pose, const std::string& poseNam
       return report.fail(cat(poseName, ": point ", p, " is not finite ", PointText(pose.row(p))));
     }
   }
-  const auto runFor = [this](Eigen::Index count, const std::function<void(Eigen::Index, Eigen::Index)>& body)
-  {
-    constexpr Eigen::Index grain = 2048;
-    if (this->Options.parallelFor)
-    {
-      this->Options.parallelFor(count, grain, body);
-    }
-    else
-    {
-      parallel_for(count, this->Options.threads, grain, body);
-    }
-  };
+  // Every element of the loops below is written by one chunk: the result does not depend on
+  // the thread count.
+  const auto runFor = [](Eigen::Index count, const std::function<void(Eigen::Index, Eigen::Index)>& body)
+  { parallel_for(0, count, 2048, body); };
 
   // Per face: T = Ṽ V⁻¹ = S Q; keep Q, and the pose's shear ||S − I||².
   const Eigen::Index m = this->F.rows();

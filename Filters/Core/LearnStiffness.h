@@ -68,11 +68,6 @@ struct LearnOptions
   double percentile = 1.0;  ///< p: clamp raw values above their (100 − p)-th percentile, in [0, 100]
   double epsilon = 0.01;    ///< ε: the smallest stiffness, in (0, 1]
   bool anisotropic = false; ///< also learn per-axis bending (bendingAxis)
-  int threads = 0;          ///< worker threads for the per-face loops; 0: hardware concurrency
-  /// Optional parallel-for used instead of the core's std::thread one (the VTK layer plugs in
-  /// vtkSMPTools::For): must run body(begin, end) over disjoint ranges covering [0, n).
-  std::function<void(Eigen::Index n, Eigen::Index grain, const std::function<void(Eigen::Index, Eigen::Index)>& body)>
-    parallelFor;
 };
 
 /// The learned fields. Index spaces: faces #F, duals #D (dual_edges order), points #V.
@@ -143,10 +138,4 @@ Report learn_stiffness(const Points& V,
   LearnedStiffness& out,
   const ProgressFunction& progress = {});
 
-/// Runs body(begin, end) over [0, n) split into at most `threads` contiguous chunks
-/// (0: hardware concurrency), on std::threads; serial below `grain` items per thread.
-void parallel_for(Eigen::Index n,
-  int threads,
-  Eigen::Index grain,
-  const std::function<void(Eigen::Index, Eigen::Index)>& body);
 } // namespace mdcore

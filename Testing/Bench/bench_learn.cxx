@@ -8,6 +8,7 @@
 // Prints one row per case: faces, poses, threads, anisotropic, ms (median and min of the repeats).
 #include "LearnStiffness.h"
 #include "ObjReader.h"
+#include "Parallel.h"
 #include "Shapes.h"
 
 #include <Eigen/Geometry>
@@ -21,7 +22,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace
@@ -83,11 +83,11 @@ void row(const char* name,
   bool anisotropic,
   int repeat)
 {
+  mdcore::set_thread_count(threads); // the core's threads (Parallel.h); MDCORE_NUM_THREADS overrides
   mdcore::LearnOptions options;
-  options.threads = threads;
   options.anisotropic = anisotropic;
   const auto [median, fastest] = time_ms(mesh, poses, options, repeat);
-  const int shownThreads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int shownThreads = mdcore::thread_count();
   std::printf("| %-22s | %8lld | %5zu | %7d | %5s | %9.1f | %9.1f |\n",
     name,
     static_cast<long long>(mesh.F.rows()),

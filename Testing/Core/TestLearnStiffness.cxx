@@ -4,6 +4,7 @@
 // faces learn low shear, rigid/scaled poses learn nothing, and deforming with the learned
 // fields concentrates the rotation at the joints.
 #include "LearnStiffness.h"
+#include "Parallel.h"
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 
@@ -633,32 +635,30 @@ TEST(LearnStiffness, LearnedJointsConcentrateTheRotationWhenDeforming)
 
 TEST(LearnStiffness, OrderOfPosesAndThreadsDoNotMatter)
 {
-  const Finger f = make_finger();
+  // A finer finger: 8k faces, enough for the loops' 2048-face chunks to split.
+  Finger f;
+  f.nAlong = 128;
+  f.nAround = 32;
+  f.mesh = make_tube(f.length, Eigen::VectorXd::Constant(f.nAlong + 1, f.radius), f.nAround, f.nAlong, true);
   std::vector<Points> poses = finger_poses(f, 4, 99);
-  LearnedStiffness a, b, c;
-  LearnOptions one;
-  one.threads = 1;
-  one.anisotropic = true;
-  LearnOptions many = one;
-  many.threads = 4;
-  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, one, a).ok);
+  LearnOptions options;
+  options.anisotropic = true;
+  LearnedStiffness one;
+  unsetenv("MDCORE_NUM_THREADS"); // it would override the counts below
+  mdcore::set_thread_count(1);
+  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, options, one).ok);
   std::reverse(poses.begin(), poses.end());
-  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, many, b).ok);
-  EXPECT_EQ(a.bending, b.bending);
-  EXPECT_EQ(a.shear, b.shear);
-  EXPECT_EQ(a.bendingAxis[1], b.bendingAxis[1]);
-  // A plugged-in parallel-for (the VTK layer's vtkSMPTools hook) gives the same numbers.
-  LearnOptions hooked = one;
-  int calls = 0;
-  hooked.parallelFor = [&](Eigen::Index n, Eigen::Index, const std::function<void(Eigen::Index, Eigen::Index)>& body)
+  for (int threads : { 2, 4 })
   {
-    ++calls;
-    body(0, n / 3);
-    body(n / 3, n);
-  };
-  ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, hooked, c).ok);
-  EXPECT_EQ(calls, 8); // 2 loops per pose
-  EXPECT_EQ(a.bending, c.bending);
+    mdcore::set_thread_count(threads);
+    EXPECT_EQ(mdcore::chunk_count(f.mesh.F.rows(), 2048), mdcore::threading_available() ? threads : 1);
+    LearnedStiffness many;
+    ASSERT_TRUE(learn_stiffness(f.mesh.V, f.mesh.F, poses, options, many).ok);
+    EXPECT_EQ(one.bending, many.bending) << threads << " threads";
+    EXPECT_EQ(one.shear, many.shear) << threads << " threads";
+    EXPECT_EQ(one.bendingAxis[1], many.bendingAxis[1]) << threads << " threads";
+  }
+  mdcore::set_thread_count(0);
 }
 
 TEST(LearnStiffness, ErrorsNameThePoseAndTheCulprit)

@@ -509,7 +509,6 @@ inline std::string run_learning(ByteReader& in, const TriangleMesh& mesh)
     return {};
   }
   LearnOptions options;
-  options.threads = 1;
   {
     const double p = in.real();
     options.percentile = in.bit() ? 1.0 : p;
