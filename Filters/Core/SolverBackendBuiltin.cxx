@@ -134,7 +134,9 @@ private:
     {
       // Forward: the subtrees concurrently, each adding its updates of the top into its own
       // buffer (forwardRows), the buffers added to y in subtree order, then the top in order.
-      // Backward: the top first, then the subtrees concurrently (they only read the top).
+      // Backward: the top first, level by level from the root, a level's supernodes
+      // concurrently (each reads its ancestors' solution and writes its own columns: the same
+      // arithmetic as in order), then the subtrees concurrently (they only read the top).
       std::fill(deltas, deltas + numSubtrees * topSize, 0.0);
       kernels::FactorView forward = view;
       forward.rows = T.forwardRows.data();
@@ -156,9 +158,25 @@ private:
       {
         K.forward3(view, J, J + 1, y, scratches);
       }
-      for (auto J = T.top.rbegin(); J != T.top.rend(); ++J)
+      for (int l = static_cast<int>(T.levelStart.size()) - 2; l >= 0; --l)
       {
-        K.backward3(view, *J, *J + 1, y, scratches);
+        const int begin = T.levelStart[l], count = T.levelStart[l + 1] - begin;
+        const auto backward = [&](int i, Eigen::Index slot)
+        {
+          const int J = T.byLevel[begin + i];
+          K.backward3(view, J, J + 1, y, scratches + slot * scratch);
+        };
+        if (count > 1 && count <= numSubtrees) // a scratch per task
+        {
+          parallel_tasks(count, [&](int i) { backward(i, i); });
+        }
+        else
+        {
+          for (int i = 0; i < count; ++i)
+          {
+            backward(i, 0);
+          }
+        }
       }
       parallel_tasks(static_cast<int>(numSubtrees),
         [&](int t) { K.backward3(view, T.first[t], T.last[t] + 1, y, scratches + t * scratch); });
