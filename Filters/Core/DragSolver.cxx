@@ -324,15 +324,17 @@ Report DragSolver::solve(MaterialDeformer& deformer,
   drag_steps::AngleRecord record([&](double angle) { return evaluate(axis, angle, nullptr); }, keepCurrent);
   // The grid and brute-force samples are independent: with several threads, deform_batch
   // solves them concurrently, each into its own buffer (the same positions as one by one), and
-  // each sample's functional is evaluated on the task that solved it. The batches hold as many
-  // samples as fit in BatchBytes (at least one per thread), so that a small mesh's grid is one
-  // batch and a large mesh's buffers stay bounded.
+  // each sample's functional is evaluated on the task that solved it. A batch holds 8 samples
+  // per thread (a coarse grid is one batch, and the tasks balance), fewer if they would not fit
+  // in BatchBytes (at least one per thread): every sample of a batch has its own buffers, which
+  // the first drag faults in (the cat's BruteForce: 200 ms more with 129-sample batches).
   const int threads = thread_count();
   if (threads > 1)
   {
     constexpr double BatchBytes = 64.0 * 1024 * 1024;
     const double bytesPerSample = 3.0 * sizeof(double) * 3.0 * static_cast<double>(P.rest.rows()); // positions, scratch
-    const int batchSize = static_cast<int>(std::clamp(BatchBytes / bytesPerSample, double(threads), 1024.0));
+    const int batchSize =
+      static_cast<int>(std::clamp(BatchBytes / bytesPerSample, double(threads), 8.0 * static_cast<double>(threads)));
     record.set_batch(
       batchSize,
       [&](const std::vector<double>& angles, std::vector<double>& energies)
