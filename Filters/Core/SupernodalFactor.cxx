@@ -75,6 +75,42 @@ void SupernodalFactor::analyze(const SparseMatrix& A)
   this->split_tree();
 }
 
+namespace
+{
+/// T.levelStart and T.byLevel from T.top (increasing) and the supernodes' child lists: a
+/// supernode's level is 1 + the highest of its top children's, 0 without (a postorder lists
+/// children first, so one pass in increasing order sees every child before its parent).
+void assign_levels(const std::vector<int>& childHead, const std::vector<int>& childNext, TreeSplit& T)
+{
+  std::vector<int> level(childHead.size(), -1);
+  int numLevels = 0;
+  for (const int J : T.top)
+  {
+    for (int C = childHead[J]; C >= 0; C = childNext[C])
+    {
+      level[J] = std::max(level[J], level[C] + 1);
+    }
+    level[J] = std::max(level[J], 0);
+    numLevels = std::max(numLevels, level[J] + 1);
+  }
+  T.levelStart.assign(static_cast<size_t>(numLevels) + 1, 0);
+  for (const int J : T.top)
+  {
+    ++T.levelStart[static_cast<size_t>(level[J]) + 1];
+  }
+  for (int l = 0; l < numLevels; ++l)
+  {
+    T.levelStart[l + 1] += T.levelStart[l];
+  }
+  T.byLevel.resize(T.top.size());
+  std::vector<int> fill(T.levelStart.begin(), T.levelStart.end() - 1);
+  for (const int J : T.top)
+  {
+    T.byLevel[static_cast<size_t>(fill[level[J]]++)] = J;
+  }
+}
+} // namespace
+
 void SupernodalFactor::split_tree()
 {
   TreeSplit& T = this->split;
@@ -159,34 +195,7 @@ void SupernodalFactor::split_tree()
   }
   std::sort(candidates.begin(), candidates.end());
   std::sort(T.top.begin(), T.top.end());
-  // Levels: 1 + the highest level of a supernode's top children, 0 without (T.top is increasing,
-  // and a postorder puts children first).
-  std::vector<int> level(static_cast<size_t>(ns), -1);
-  int numLevels = 0;
-  for (const int J : T.top)
-  {
-    for (int C = childHead[J]; C >= 0; C = childNext[C])
-    {
-      level[J] = std::max(level[J], level[C] + 1);
-    }
-    level[J] = std::max(level[J], 0);
-    numLevels = std::max(numLevels, level[J] + 1);
-  }
-  T.levelStart.assign(static_cast<size_t>(numLevels) + 1, 0);
-  for (const int J : T.top)
-  {
-    ++T.levelStart[static_cast<size_t>(level[J]) + 1];
-  }
-  for (int l = 0; l < numLevels; ++l)
-  {
-    T.levelStart[l + 1] += T.levelStart[l];
-  }
-  T.byLevel.resize(T.top.size());
-  std::vector<int> fill(T.levelStart.begin(), T.levelStart.end() - 1);
-  for (const int J : T.top)
-  {
-    T.byLevel[static_cast<size_t>(fill[level[J]]++)] = J;
-  }
+  assign_levels(childHead, childNext, T);
   for (const int R : candidates)
   {
     T.first.push_back(firstOf[R]);
