@@ -133,10 +133,12 @@ private:
     else
     {
       // Forward: the subtrees concurrently, each adding its updates of the top into its own
-      // buffer (forwardRows), the buffers added to y in subtree order, then the top in order.
-      // Backward: the top first, level by level from the root, a level's supernodes
-      // concurrently (each reads its ancestors' solution and writes its own columns: the same
-      // arithmetic as in order), then the subtrees concurrently (they only read the top).
+      // buffer (forwardRows), the buffers added to y in subtree order; then the top level by
+      // level, a concurrent level's supernodes each adding its updates of the rows below into
+      // a buffer too, added in the level's order. Backward: the top first, level by level
+      // from the root, a level's supernodes concurrently (each reads its ancestors' solution
+      // and writes its own columns: the same arithmetic as in order), then the subtrees
+      // concurrently (they only read the top).
       std::fill(deltas, deltas + numSubtrees * topSize, 0.0);
       kernels::FactorView forward = view;
       forward.rows = T.forwardRows.data();
@@ -147,26 +149,56 @@ private:
         double* target = y + 4 * static_cast<Eigen::Index>(T.topColumn[slot]);
         for (Eigen::Index t = 0; t < numSubtrees; ++t)
         {
-          const double* d = deltas + t * topSize + 4 * slot;
+          double* d = deltas + t * topSize + 4 * slot;
           for (int q = 0; q < 4; ++q)
           {
             target[q] += d[q];
+            d[q] = 0.0; // for the top's levels
           }
         }
       }
-      for (const int J : T.top)
+      const int numLevels = static_cast<int>(T.levelStart.size()) - 1;
+      for (int l = 0; l < numLevels; ++l)
       {
-        K.forward3(view, J, J + 1, y, scratches);
+        const int begin = T.levelStart[l], count = T.level_size(l);
+        if (!T.concurrent_level(l))
+        {
+          for (int i = 0; i < count; ++i)
+          {
+            K.forward3(view, T.byLevel[begin + i], T.byLevel[begin + i] + 1, y, scratches);
+          }
+          continue;
+        }
+        parallel_tasks(count,
+          [&](int i)
+          {
+            const int J = T.byLevel[begin + i];
+            K.forward3(forward, J, J + 1, y, scratches + i * scratch);
+          });
+        for (int i = 0; i < count; ++i)
+        {
+          const int J = T.byLevel[begin + i];
+          for (int p = F.rowStart[J] + F.super[J + 1] - F.super[J]; p < F.rowStart[J + 1]; ++p)
+          {
+            double* target = y + 4 * static_cast<Eigen::Index>(F.rows[p]);
+            double* d = y + 4 * static_cast<Eigen::Index>(T.forwardRows[p]);
+            for (int q = 0; q < 4; ++q)
+            {
+              target[q] += d[q];
+              d[q] = 0.0;
+            }
+          }
+        }
       }
-      for (int l = static_cast<int>(T.levelStart.size()) - 2; l >= 0; --l)
+      for (int l = numLevels - 1; l >= 0; --l)
       {
-        const int begin = T.levelStart[l], count = T.levelStart[l + 1] - begin;
+        const int begin = T.levelStart[l], count = T.level_size(l);
         const auto backward = [&](int i, Eigen::Index slot)
         {
           const int J = T.byLevel[begin + i];
           K.backward3(view, J, J + 1, y, scratches + slot * scratch);
         };
-        if (count > 1 && count <= numSubtrees) // a scratch per task
+        if (T.concurrent_level(l)) // a scratch per task
         {
           parallel_tasks(count, [&](int i) { backward(i, i); });
         }

@@ -232,6 +232,13 @@ void SupernodalFactor::split_tree()
     T.shares.topDiagonalWork += s * s * s / 3.0 / total;
   }
   T.shares.topEntries = 1.0 - subtreeEntries / totalEntries;
+  this->assign_top_slots();
+}
+
+/// split.topColumn / numTopColumns and split.forwardRows (see TreeSplit).
+void SupernodalFactor::assign_top_slots()
+{
+  TreeSplit& T = this->split;
   std::vector<int> slot(static_cast<size_t>(this->size), -1);
   for (const int J : T.top)
   {
@@ -248,6 +255,18 @@ void SupernodalFactor::split_tree()
     for (int p = this->rowStart[T.first[t]]; p < this->rowStart[T.last[t] + 1]; ++p)
     {
       if (slot[this->rows[p]] >= 0)
+      {
+        T.forwardRows[p] = base + slot[this->rows[p]];
+      }
+    }
+  }
+  // The i-th supernode of a concurrent level: its rows below its diagonal block go to buffer i.
+  for (int l = 0; l + 1 < static_cast<int>(T.levelStart.size()); ++l)
+  {
+    for (int i = 0; T.concurrent_level(l) && i < T.level_size(l); ++i)
+    {
+      const int J = T.byLevel[T.levelStart[l] + i], base = this->size + i * T.numTopColumns;
+      for (int p = this->rowStart[J] + this->super[J + 1] - this->super[J]; p < this->rowStart[J + 1]; ++p)
       {
         T.forwardRows[p] = base + slot[this->rows[p]];
       }

@@ -83,11 +83,21 @@ struct TreeSplit
   int numTopColumns = 0;
   std::vector<int> topColumn; ///< slot -> column of the top supernodes, increasing
   /// rows, except that subtree t's rows in the top are n + t numTopColumns + slot: its forward
-  /// updates of the top go to a buffer of its own, added to y in subtree order afterwards.
+  /// updates of the top go to a buffer of its own, added to y in subtree order afterwards; the
+  /// same for the i-th supernode of a top level of several, with buffer i, its rows below its
+  /// diagonal block.
   LargeVector<int> forwardRows;
   TreeSplitShares shares;
 
   bool empty() const { return this->first.size() < 2; }
+  int level_size(int l) const { return this->levelStart[l + 1] - this->levelStart[l]; }
+  /// Whether the solves run level l's supernodes concurrently, each with a buffer of a subtree
+  /// (always when it has several: each has a child on the level below, the first level's a
+  /// subtree).
+  bool concurrent_level(int l) const
+  {
+    return this->level_size(l) > 1 && this->level_size(l) <= static_cast<int>(this->first.size());
+  }
 };
 
 /// Supernodal Cholesky factor P A P^T = L L^T. Supernode J owns the columns
@@ -122,6 +132,7 @@ private:
   void find_rows(const Csc& lower, const std::vector<int>& parent, const std::vector<int>& count);
   void lay_out_values();
   void split_tree();
+  void assign_top_slots();
   /// Assembles, updates and factors the supernodes J of one subtree [first, last] (or the
   /// whole factor). pending: the lists, map: n scratch (uninitialized: a supernode's rows are
   /// written before they are read). false if a pivot block fails.
