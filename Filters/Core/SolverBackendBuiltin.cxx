@@ -178,7 +178,7 @@ private:
         for (int i = 0; i < count; ++i)
         {
           const int J = T.byLevel[begin + i];
-          for (int p = F.rowStart[J] + F.super[J + 1] - F.super[J]; p < F.rowStart[J + 1]; ++p)
+          for (int p = F.below_diagonal(J); p < F.rowStart[J + 1]; ++p)
           {
             double* target = y + 4 * static_cast<Eigen::Index>(F.rows[p]);
             double* d = y + 4 * static_cast<Eigen::Index>(T.forwardRows[p]);

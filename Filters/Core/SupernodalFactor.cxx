@@ -266,7 +266,7 @@ void SupernodalFactor::assign_top_slots()
     for (int i = 0; T.concurrent_level(l) && i < T.level_size(l); ++i)
     {
       const int J = T.byLevel[T.levelStart[l] + i], base = this->size + i * T.numTopColumns;
-      for (int p = this->rowStart[J] + this->super[J + 1] - this->super[J]; p < this->rowStart[J + 1]; ++p)
+      for (int p = this->below_diagonal(J); p < this->rowStart[J + 1]; ++p)
       {
         T.forwardRows[p] = base + slot[this->rows[p]];
       }
@@ -504,7 +504,7 @@ bool SupernodalFactor::factor_top_level(int level,
   double& maxPivot)
 {
   const TreeSplit& T = this->split;
-  const int begin = T.levelStart[level], count = T.levelStart[level + 1] - begin;
+  const int begin = T.levelStart[level], count = T.level_size(level);
   if (count == 1)
   {
     return this->factor_top(T.byLevel[begin], lower, K, pending, map, minPivot, maxPivot, nullptr);

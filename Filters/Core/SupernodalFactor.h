@@ -124,6 +124,8 @@ struct SupernodalFactor
   /// Returns an empty string or why the factorization failed. A: compressed, with the pattern
   /// analyze() saw.
   std::string numeric(const SparseMatrix& A);
+  /// Where supernode J's rows below its diagonal block start in rows.
+  int below_diagonal(int J) const { return this->rowStart[J] + this->super[J + 1] - this->super[J]; }
   /// Stored entries of the lower trapezoids of the supernodal blocks.
   Eigen::Index stored_entries() const;
 
