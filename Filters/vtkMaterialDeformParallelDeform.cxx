@@ -264,7 +264,9 @@ int DeformState::Execute(vtkObject* self,
     ok = RunOnRankZero(rank, this->Comm, [&]() { return steps.deform(this->Mesh.mesh, globalOut); });
   }
   output->ShallowCopy(input);
-  if (!ScatterResult(controller, this->Mesh, globalOut, ok, true, output))
+  const bool scattered = ScatterResult(controller, this->Mesh, globalOut, ok, true, output);
+  globalOut->Initialize(); // the deformed global mesh: rank 0's largest buffer of an execution
+  if (!scattered)
   {
     output->Initialize();
     if (rank != 0)

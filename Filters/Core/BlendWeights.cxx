@@ -17,34 +17,41 @@ bool is_active(const std::vector<char>& activeFace, int f)
   return activeFace.empty() || activeFace[f] != 0;
 }
 
-/// The weights every field shares: one-hot rows on the active anchor faces, zero elsewhere.
-/// freeIndex (#F) gets each active free face's index among them, -1 for the others.
+/// The weights every field shares before its solve: one-hot rows on the active anchor faces,
+/// zero elsewhere.
 Weights anchor_weights(int numFaces,
   const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
   int numAnchors,
-  const std::vector<char>& activeFace,
-  std::vector<int>& freeIndex,
-  int& numFree)
+  const std::vector<char>& activeFace)
 {
   Weights W = Weights::Zero(numFaces, numAnchors);
-  freeIndex.assign(numFaces, -1);
-  numFree = 0;
   for (int f = 0; f < numFaces; ++f)
   {
-    if (!is_active(activeFace, f))
-    {
-      continue;
-    }
-    if (anchorOfFace[f] >= 0)
+    if (is_active(activeFace, f) && anchorOfFace[f] >= 0)
     {
       W(f, anchorOfFace[f]) = 1.0;
     }
-    else
+  }
+  return W;
+}
+
+/// freeIndex (#F) gets each active free face's index among them, -1 for the others; returns
+/// their count.
+int index_free_faces(int numFaces,
+  const Eigen::Ref<const Eigen::VectorXi>& anchorOfFace,
+  const std::vector<char>& activeFace,
+  std::vector<int>& freeIndex)
+{
+  freeIndex.assign(numFaces, -1);
+  int numFree = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    if (is_active(activeFace, f) && anchorOfFace[f] < 0)
     {
       freeIndex[f] = numFree++;
     }
   }
-  return W;
+  return numFree;
 }
 
 /// Per free face (by freeIndex), whether its dual-graph component of free faces is linked to
@@ -212,40 +219,33 @@ SparseMatrix weight_laplacian(const std::vector<DualEdge>& duals,
   return assemble_lower(numUnknowns, pairs, values);
 }
 
-/// The solution of L x = rhs by the factored solver, with one step of iterative refinement.
-/// With uniform stiffness the Laplacian's entries are small integers, which an LDL^T
-/// factorization happens to treat more exactly than the LL^T one of the solver (measured on a
-/// 60k-face torus: 1e-11 against 1e-13 from the exact weights); one step gives back more than
-/// the difference (5e-14) for one more back-substitution.
-Eigen::MatrixXd refined_solve(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
-{
-  Eigen::MatrixXd x = rhs;
-  solver.solve(x);
-  rhs -= L.selfadjointView<Eigen::Lower>() * x;
-  solver.solve(rhs);
-  rhs += x;
-  return rhs;
-}
-
-/// refined_solve with the columns of rhs in groups of three, the width of the solver's fused
+/// The solution of L x = rhs by the factored solver (SparseSPDSolver::solveRefined: one step
+/// of iterative refinement on a double factor). With uniform stiffness the Laplacian's entries
+/// are small integers, which an LDL^T factorization happens to treat more exactly than the
+/// LL^T one of the built-in solver (measured on a 60k-face torus: 1e-11 against 1e-13 from the
+/// exact weights); one step gives back more than the difference (5e-14) for one more
+/// back-substitution. The columns go in groups of three, the width of the solver's fused
 /// back-substitution (which runs its subtrees in parallel); with more than one group, the
 /// groups concurrently. The groups do not depend on the thread count, and every column's
-/// arithmetic is that of its group's solve.
-Eigen::MatrixXd refined_solve_columns(const SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd rhs)
+/// arithmetic is that of its group's solve. Returns false (the solver's error()) if a
+/// fallback factorization failed.
+bool refined_solve_columns(SparseSPDSolver& solver, const SparseMatrix& L, Eigen::MatrixXd& rhs)
 {
   const Eigen::Index k = rhs.cols(), groups = (k + 2) / 3;
-  if (!solver.concurrentSolves() || chunk_count(groups, 1) <= 1)
+  if (!solver.concurrentSolves() || solver.singlePrecision() || chunk_count(groups, 1) <= 1)
   {
-    return refined_solve(solver, L, std::move(rhs));
+    return solver.solveRefined(L, rhs);
   }
   parallel_chunks(groups,
     1,
     [&](int, Eigen::Index first, Eigen::Index last)
     {
       const Eigen::Index begin = 3 * first, count = std::min(k, 3 * last) - begin;
-      rhs.middleCols(begin, count) = refined_solve(solver, L, rhs.middleCols(begin, count));
+      Eigen::MatrixXd group = rhs.middleCols(begin, count);
+      solver.solveRefined(L, group);
+      rhs.middleCols(begin, count) = group;
     });
-  return rhs;
+  return true;
 }
 
 /// The message of a failed factorization of field `field` (0-based) of `numFields`.
@@ -291,23 +291,30 @@ Report analyze_blend_weights(int numFaces,
   Report report;
   const int numFields = static_cast<int>(bendings.size());
   std::vector<int> freeIndex;
-  int numFree = 0;
+  const int numFree = index_free_faces(numFaces, anchorOfFace, activeFace, freeIndex);
   S = BlendWeightSystem();
-  S.W.assign(
-    static_cast<size_t>(numFields), anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace, freeIndex, numFree));
+  // Without a solve, the weights now; with one, after it (not during the solve, which holds
+  // its own n by k buffers).
+  const auto known = [&]()
+  { S.W.assign(static_cast<size_t>(numFields), anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace)); };
   if (numFree == 0 || numFields == 0)
   {
+    known();
     return report;
   }
   S.unknown = weight_unknowns(duals, activeFace, freeIndex, numFree, faceLabel, S.numUnknowns, report);
   if (S.numUnknowns == 0)
   {
+    known();
     return report;
   }
   // Every field's Laplacian has the pattern of the dual graph on the unknowns: one symbolic
   // analysis, then one numeric factorization per field.
   S.firstL =
     weight_laplacian(duals, bendings[0], anchorOfFace, numAnchors, activeFace, S.unknown, S.numUnknowns, S.firstRhs);
+  // Solved only through solveRefined: a distributed solver may keep this factor in single
+  // precision, half its memory on the ranks (README, Distributed solve).
+  S.solver.allowSinglePrecision(true);
   if (!S.solver.analyzePattern(S.firstL))
   {
     return report.fail(laplacian_error(0, numFields, S.solver.error()));
@@ -365,15 +372,19 @@ Report solve_blend_weights(const std::vector<DualEdge>& duals,
       report.aborted = true;
       return report.fail("aborted");
     }
-    const Eigen::MatrixXd x = refined_solve_columns(S.solver, L, std::move(rhs));
-    Weights& Wc = S.W[static_cast<size_t>(c)];
+    if (!refined_solve_columns(S.solver, L, rhs))
+    {
+      return report.fail(laplacian_error(c, numFields, S.solver.error()));
+    }
+    Weights Wc = anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace);
     for (int f = 0; f < numFaces; ++f)
     {
       if (S.unknown[f] >= 0)
       {
-        Wc.row(f) = x.row(S.unknown[f]);
+        Wc.row(f) = rhs.row(S.unknown[f]);
       }
     }
+    S.W.push_back(std::move(Wc));
   }
   if (counts)
   {

@@ -61,7 +61,7 @@ Report blend_weights(int numFaces,
 /// a time). Between the steps this holds the analysis and field 0's Laplacian.
 struct BlendWeightSystem
 {
-  std::vector<Weights> W;   ///< per field: the rows known before the solve, then all of them
+  std::vector<Weights> W;   ///< per field, once known: after step one if nothing is solved, else after step two
   std::vector<int> unknown; ///< #F: the face's unknown, or -1
   int numUnknowns = 0;
   SparseSPDSolver solver; ///< analyzed (if numUnknowns > 0)
@@ -69,8 +69,8 @@ struct BlendWeightSystem
   Eigen::MatrixXd firstRhs;
 };
 
-/// Step one (inputs as in blend_weights): S.W's known rows, the unknowns and the symbolic
-/// analysis. Warnings as blend_weights; fails if the analysis does.
+/// Step one (inputs as in blend_weights): the unknowns and the symbolic analysis (S.W if there
+/// is nothing to solve). Warnings as blend_weights; fails if the analysis does.
 Report analyze_blend_weights(int numFaces,
   const std::vector<DualEdge>& duals,
   const std::vector<Eigen::Ref<const Eigen::VectorXd>>& bendings,

@@ -4,7 +4,8 @@
 //
 // Rank 0 drives: while a DistributedSession lives there, every default-constructed
 // SparseSPDSolver is a MUMPS one, and each of its MUMPS calls is announced to the other ranks
-// (one MPI_Bcast of an op code: create, analyze, factorize, solve, destroy, end) before rank 0
+// (one MPI_Bcast of an op code: create (double or single precision, see
+// SparseSPDSolver::allowSinglePrecision), analyze, factorize, solve, destroy, end) before rank 0
 // makes it. The other ranks sit in distributed_serve() and make the same call on their instance,
 // so every rank enters every MUMPS call in the same order; the session's end (destructor, on
 // every path) sends `end`, which returns them from distributed_serve().

@@ -144,6 +144,8 @@ Report MaterialDeformer::prepare_weights_then_positions(const std::function<bool
       return fail(solved);
     }
   }
+  // The weights' buffers back to the system before the positions' allocate theirs.
+  release_free_memory();
   const Report positions = this->analyze_positions();
   report.warnings.insert(report.warnings.end(), positions.warnings.begin(), positions.warnings.end());
   if (!positions.ok || !at(0.7))

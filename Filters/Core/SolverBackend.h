@@ -38,11 +38,27 @@ public:
   /// In place: B (n by k) <- A^-1 B.
   virtual void solve(Eigen::MatrixXd& B) const = 0;
 
+  /// The same in single precision (the refinement steps of a single-precision factor, see
+  /// SparseSPDSolver::solveRefined); by default through a double copy.
+  virtual void solve(Eigen::MatrixXf& B) const
+  {
+    Eigen::MatrixXd columns = B.cast<double>();
+    this->solve(columns);
+    B = columns.cast<float>();
+  }
+
   /// Entries stored for the factor (see SparseSPDSolver::factorNonZeros()); -1 if unknown.
   virtual Eigen::Index factorNonZeros() const = 0;
 
   /// How the analysis splits for threads (see SparseSPDSolver::treeSplit()).
   virtual TreeSplitShares treeSplit() const { return {}; }
+
+  /// Whether the next analyze() may set up a single-precision factor (see
+  /// SparseSPDSolver::allowSinglePrecision); a backend that only factors in double ignores it.
+  virtual void allowSinglePrecision(bool) {}
+
+  /// True if the factor analyze() set up is in single precision.
+  virtual bool singlePrecision() const { return false; }
 };
 
 /// A backend of this build.

@@ -6,7 +6,10 @@
 #include "LargeBuffer.h"
 #include "SolverBackend.h"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <cstddef>
 #include <string>
 
@@ -210,7 +213,9 @@ bool SparseSPDSolver::factorizeNumeric(const SparseMatrix& Ain)
   this->Error = this->P->backend->factorize(A);
   if (!this->Error.empty())
   {
-    return false;
+    // A single-precision factorization can fail where the double one would not (a pivot
+    // rounded to zero or below): the double one decides.
+    return this->P->backend->singlePrecision() && this->refactor_in_double(A);
   }
   this->P->factored = true;
   this->Size = A.rows();
@@ -247,5 +252,112 @@ void SparseSPDSolver::solve(Eigen::MatrixXd& B) const
   {
     this->P->backend->solve(B);
   }
+}
+
+void SparseSPDSolver::allowSinglePrecision(bool allow)
+{
+  if (this->P->backend)
+  {
+    this->P->backend->allowSinglePrecision(allow);
+  }
+}
+
+bool SparseSPDSolver::singlePrecision() const
+{
+  return this->P->backend && this->P->backend->singlePrecision();
+}
+
+namespace
+{
+/// B <- A^-1 B by a double factor with one step of refinement, in two n by k buffers.
+void solve_refined_once(const SparseSPDSolver& solver, const SparseMatrix& A, Eigen::MatrixXd& B)
+{
+  Eigen::MatrixXd x = B;
+  solver.solve(x);
+  B.noalias() -= A.selfadjointView<Eigen::Lower>() * x;
+  solver.solve(B);
+  B += x;
+}
+
+/// B <- A^-1 B by a single-precision factor, refined in double until the residual is at
+/// double precision's level: each column's residual within 64 u (|A| |x| + |b|) in the max
+/// norm. The residuals go to the solver in single precision, one double column at a time (at
+/// 1M faces and 2 anchors, 24 MB less than a double n by k residual and its single copy).
+/// Stops when a step no longer halves the residual. Returns whether it got there; B is
+/// unchanged if not.
+bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, Eigen::MatrixXd& B)
+{
+  const auto Asym = A.selfadjointView<Eigen::Lower>();
+  Eigen::VectorXd rowSum = Eigen::VectorXd::Zero(A.rows()); // of |A|: its max is A's inf norm
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+  {
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+    {
+      if (it.row() >= j)
+      {
+        rowSum[it.row()] += std::abs(it.value());
+        rowSum[j] += it.row() > j ? std::abs(it.value()) : 0.0;
+      }
+    }
+  }
+  const double infNormA = rowSum.size() ? rowSum.maxCoeff() : 0.0;
+  rowSum = Eigen::VectorXd();
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(B.rows(), B.cols());
+  Eigen::MatrixXf r = B.cast<float>();
+  Eigen::VectorXd column;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int step = 0;; ++step)
+  {
+    backend.solve(r);
+    x += r.cast<double>();
+    double worst = 0.0; // the largest residual relative to its column's tolerance
+    for (Eigen::Index c = 0; c < B.cols(); ++c)
+    {
+      column = B.col(c);
+      column.noalias() -= Asym * x.col(c);
+      const double tolerance = 64.0 * std::numeric_limits<double>::epsilon() *
+                               (infNormA * x.col(c).cwiseAbs().maxCoeff() + B.col(c).cwiseAbs().maxCoeff());
+      worst = std::max(worst, column.cwiseAbs().maxCoeff() / std::max(tolerance, std::numeric_limits<double>::min()));
+      r.col(c) = column.cast<float>();
+    }
+    if (worst <= 1.0)
+    {
+      B = std::move(x);
+      return true;
+    }
+    if (!(worst < 0.5 * previous) || step == 30)
+    {
+      return false;
+    }
+    previous = worst;
+  }
+}
+} // namespace
+
+bool SparseSPDSolver::refactor_in_double(const SparseMatrix& A)
+{
+  this->P->backend->allowSinglePrecision(false);
+  return this->analyzePattern(A) && this->factorizeNumeric(A);
+}
+
+bool SparseSPDSolver::solveRefined(const SparseMatrix& A, Eigen::MatrixXd& B)
+{
+  if (!this->P->factored)
+  {
+    return false;
+  }
+  if (this->singlePrecision())
+  {
+    if (solve_refined_single(*this->P->backend, A, B))
+    {
+      return true;
+    }
+    if (!this->refactor_in_double(A))
+    {
+      return false;
+    }
+  }
+  solve_refined_once(*this, A, B);
+  return true;
 }
 } // namespace mdcore

@@ -91,6 +91,24 @@ public:
   /// In place: B (n by k) <- A^-1 B, any number of columns; unchanged without a factorization.
   void solve(Eigen::MatrixXd& B) const;
 
+  /// Lets the backend factor in single precision, half the factor's memory, a system that is
+  /// only solved through solveRefined(). Only Mumps does (a distributed rank's memory is what
+  /// it is for); the others factor in double whatever this says. Set before analyzePattern().
+  void allowSinglePrecision(bool allow);
+  /// True if the factor is in single precision.
+  bool singlePrecision() const;
+
+  /// In place: B (n by k) <- A^-1 B to double precision's accuracy, A the factored matrix
+  /// (lower triangle read). On a double factor: one step of iterative refinement (the solve,
+  /// the residual's solve, their sum). On a single-precision one: steps until the residual is
+  /// at double precision's level (a few when A's condition number is well below 1e7); if it
+  /// does not get there, A is analysed and factored again in double and solved as a double
+  /// factor is (counted in analysisCount() and numericFactorizationCount(); a failed
+  /// single-precision factorizeNumeric() does the same). Returns false, with error(), only if
+  /// that fails or nothing is factored.
+  /// Concurrent calls are safe on a double factor.
+  bool solveRefined(const SparseMatrix& A, Eigen::MatrixXd& B);
+
   /// Whether several threads may solve with this solver at once (false for Mumps: its calls are
   /// collective over the ranks, in one order, from one thread).
   bool concurrentSolves() const { return concurrent_solves(this->Kind); }
@@ -106,6 +124,9 @@ public:
   Backend backend() const { return this->Kind; }
 
 private:
+  /// The analysis and factor again, in double (the single-precision factor's fallback).
+  bool refactor_in_double(const SparseMatrix& A);
+
   struct Impl;
   std::unique_ptr<Impl> P;
   Backend Kind;

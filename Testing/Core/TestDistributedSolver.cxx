@@ -109,6 +109,102 @@ TEST(DistributedSolver, SolvesAsTheBuiltInBackendAndRefactorsOnOneAnalysis)
   }
 }
 
+/// The n by n grid's Laplacian with free (Neumann) sides plus shift on the diagonal: its
+/// condition number grows like 8 / shift.
+SparseMatrix free_grid_laplacian(int n, double shift)
+{
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      t.emplace_back(i * n + j, i * n + j, shift);
+      for (const auto& [di, dj] : { std::pair<int, int>{ 1, 0 }, std::pair<int, int>{ 0, 1 } })
+      {
+        if (i + di < n && j + dj < n)
+        {
+          const int a = i * n + j, b = (i + di) * n + j + dj;
+          t.emplace_back(a, a, 1.0);
+          t.emplace_back(b, b, 1.0);
+          t.emplace_back(b, a, -1.0);
+        }
+      }
+    }
+  }
+  SparseMatrix A(n * n, n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+TEST(DistributedSolver, ThreeColumnsRowMajorAsTheBuiltInBackend)
+{
+  on_rank_zero(
+    [&]()
+    {
+      const SparseMatrix A = grid_laplacian(37, 0.01, false); // 1369 rows: odd, the transpose's cycles uneven
+      Points B = Points::NullaryExpr(
+        A.rows(), 3, [](Eigen::Index i, Eigen::Index j) { return std::cos(0.21 * double(i) - 0.7 * double(j)); });
+      SparseSPDSolver mumps(SparseSPDSolver::Backend::Mumps), builtin(SparseSPDSolver::Backend::Builtin);
+      ASSERT_TRUE(mumps.factorize(A)) << mumps.error();
+      ASSERT_TRUE(builtin.factorize(A)) << builtin.error();
+      Points x = B, reference = B;
+      mumps.solve3(x);
+      builtin.solve3(reference);
+      EXPECT_LT((x - reference).norm() / reference.norm(), 1e-12);
+      // A block of a larger matrix (outer stride 3, not at the start): only its rows change.
+      Points wide = Points::Zero(A.rows() + 2, 3);
+      wide.middleRows(1, A.rows()) = B;
+      mumps.solve3(wide.middleRows(1, A.rows()));
+      EXPECT_LT((wide.middleRows(1, A.rows()) - reference).norm() / reference.norm(), 1e-12);
+      EXPECT_EQ(wide.row(0).norm() + wide.row(A.rows() + 1).norm(), 0.0);
+    });
+}
+
+TEST(DistributedSolver, SinglePrecisionFactorRefinesToDoubleAccuracyOrFallsBackToDouble)
+{
+  on_rank_zero(
+    [&]()
+    {
+      // Well conditioned: the single-precision factor, refined, as the built-in double one.
+      const SparseMatrix A = grid_laplacian(40, 0.01, false);
+      const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(
+        A.rows(), 2, [](Eigen::Index i, Eigen::Index j) { return std::sin(0.37 * double(i) + 1.3 * double(j)); });
+      SparseSPDSolver mumps(SparseSPDSolver::Backend::Mumps), builtin(SparseSPDSolver::Backend::Builtin);
+      mumps.allowSinglePrecision(true);
+      builtin.allowSinglePrecision(true); // ignored: the built-in backend factors in double
+      ASSERT_TRUE(mumps.factorize(A)) << mumps.error();
+      ASSERT_TRUE(builtin.factorize(A)) << builtin.error();
+      EXPECT_TRUE(mumps.singlePrecision());
+      EXPECT_FALSE(builtin.singlePrecision());
+      Eigen::MatrixXd x = B, reference = B, unrefined = B;
+      mumps.solve(unrefined);
+      ASSERT_TRUE(mumps.solveRefined(A, x)) << mumps.error();
+      ASSERT_TRUE(builtin.solveRefined(A, reference)) << builtin.error();
+      EXPECT_GT((unrefined - reference).norm() / reference.norm(), 1e-9); // the factor is single
+      EXPECT_LT((x - reference).norm() / reference.norm(), 1e-13);
+      EXPECT_EQ(mumps.analysisCount(), 1);
+      EXPECT_EQ(mumps.numericFactorizationCount(), 1);
+
+      // Condition number near 1e11: beyond single precision; the solver factors again in double.
+      const SparseMatrix hard = free_grid_laplacian(40, 1e-10);
+      SparseSPDSolver hardMumps(SparseSPDSolver::Backend::Mumps), hardBuiltin(SparseSPDSolver::Backend::Builtin);
+      hardMumps.allowSinglePrecision(true);
+      ASSERT_TRUE(hardMumps.factorize(hard)) << hardMumps.error();
+      ASSERT_TRUE(hardBuiltin.factorize(hard)) << hardBuiltin.error();
+      Eigen::MatrixXd y = B, hardReference = B;
+      ASSERT_TRUE(hardMumps.solveRefined(hard, y)) << hardMumps.error();
+      ASSERT_TRUE(hardBuiltin.solveRefined(hard, hardReference)) << hardBuiltin.error();
+      EXPECT_FALSE(hardMumps.singlePrecision());
+      EXPECT_EQ(hardMumps.analysisCount(), 2);
+      EXPECT_GE(hardMumps.numericFactorizationCount(), 1); // 2 if the single-precision one succeeded
+      const Eigen::MatrixXd residual = B - hard.selfadjointView<Eigen::Lower>() * y;
+      EXPECT_LT(residual.norm() / (8.0 * y.norm()), 1e-14); // backward stable: within u |A| |y| (|A| <= 8)
+      EXPECT_LT((y - hardReference).norm() / hardReference.norm(), 1e-4);
+    });
+  EXPECT_TRUE(same_on_every_rank(distributed_instances()));
+}
+
 TEST(DistributedSolver, AnIndefiniteMatrixFailsWithOneMessageAndEveryRankGoesOn)
 {
   on_rank_zero(
