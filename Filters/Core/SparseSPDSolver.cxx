@@ -3,7 +3,7 @@
 #include "SparseSPDSolver.h"
 
 #include "DistributedSolver.h"
-#include "LargeBuffer.h"
+#include "Hash.h"
 #include "SolverBackend.h"
 
 #include <algorithm>
@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <string>
 
 namespace mdcore
@@ -20,8 +22,6 @@ std::unique_ptr<SolverBackend> make_mumps_backend(); // DistributedSolver.cxx, n
 namespace
 {
 std::atomic<SparseSPDSolver::Backend> DefaultBackend{ SparseSPDSolver::Backend::Builtin };
-
-using Offset = std::ptrdiff_t;
 
 /// A itself if it is compressed, else a compressed copy in storage.
 const SparseMatrix& compressed(const SparseMatrix& A, SparseMatrix& storage)
@@ -47,58 +47,57 @@ std::unique_ptr<SolverBackend> make_backend(SparseSPDSolver::Backend backend)
   }
   return backend == SparseSPDSolver::Backend::Mumps ? make_mumps_backend() : nullptr;
 }
+
+/// A 128-bit fingerprint of A's lower-triangle pattern (its size, then per column its rows and
+/// its count), two independent chains of mix64: another pattern gets another fingerprint but
+/// for a chance of about 2^-128, in 16 bytes instead of a copy of the pattern (which at 1M faces
+/// was 18 MB held as long as the solver lived, for each system).
+std::pair<std::uint64_t, std::uint64_t> pattern_fingerprint(const SparseMatrix& A)
+{
+  std::uint64_t a = 0x9e3779b97f4a7c15ULL, b = 0xc2b2ae3d27d4eb4fULL;
+  const auto add = [&](std::uint64_t v)
+  {
+    a = mix64(a ^ (v + 0x165667b19e3779f9ULL));
+    b = mix64(b + v * 0xd6e8feb86659fd93ULL + 0x27d4eb2f165667c5ULL);
+  };
+  add(static_cast<std::uint64_t>(A.rows()));
+  add(static_cast<std::uint64_t>(A.cols()));
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+  {
+    std::uint64_t count = 0;
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+    {
+      if (it.row() >= j)
+      {
+        add(static_cast<std::uint64_t>(it.row()));
+        ++count;
+      }
+    }
+    add(~count);
+  }
+  return { a, b };
+}
 } // namespace
 
 struct SparseSPDSolver::Impl
 {
   std::unique_ptr<SolverBackend> backend; ///< nullptr: this build lacks it
   bool factored = false;
-  // The analyzed pattern (lower triangle, CSC), to check the matrices factorizeNumeric() gets.
+  // The analyzed pattern, to check the matrices factorizeNumeric() gets.
   bool analyzed = false;
   Eigen::Index rows = 0;
-  LargeVector<Offset> patternStart;
-  LargeVector<int> patternIndex;
+  std::pair<std::uint64_t, std::uint64_t> pattern{ 0, 0 };
 
   void store_pattern(const SparseMatrix& A)
   {
     this->rows = A.rows();
-    this->patternStart.assign(1, 0);
-    this->patternIndex.clear();
-    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
-    {
-      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
-      {
-        if (it.row() >= j)
-        {
-          this->patternIndex.push_back(static_cast<int>(it.row()));
-        }
-      }
-      this->patternStart.push_back(static_cast<Offset>(this->patternIndex.size()));
-    }
+    this->pattern = pattern_fingerprint(A);
   }
 
   bool has_pattern(const SparseMatrix& A) const
   {
-    if (!this->analyzed || A.rows() != this->rows || A.cols() != this->rows)
-    {
-      return false;
-    }
-    Offset p = 0;
-    for (Eigen::Index j = 0; j < A.outerSize(); ++j)
-    {
-      for (SparseMatrix::InnerIterator it(A, j); it; ++it)
-      {
-        if (it.row() >= j && (p >= this->patternStart[j + 1] || this->patternIndex[p++] != it.row()))
-        {
-          return false;
-        }
-      }
-      if (p != this->patternStart[j + 1])
-      {
-        return false;
-      }
-    }
-    return true;
+    return this->analyzed && A.rows() == this->rows && A.cols() == this->rows &&
+           pattern_fingerprint(A) == this->pattern;
   }
 };
 

@@ -76,7 +76,8 @@ public:
   /// Numeric factorization of A with the last analyzePattern()'s result, for matrices that
   /// share one pattern (e.g. one Laplacian with several stiffness fields). Returns false, with
   /// error(), if A's pattern (its stored lower-triangle entries, explicit zeros included)
-  /// differs from the analyzed one or A is not positive definite.
+  /// differs from the analyzed one (compared by a 128-bit fingerprint, not a copy of the pattern) or A is not positive
+  /// definite.
   bool factorizeNumeric(const SparseMatrix& A);
 
   /// How many analyzePattern() / successful factorizeNumeric() calls this solver has done

@@ -4,6 +4,7 @@ Driver (plain python3; runs one fresh `mpiexec pvbatch` job per row, so each ran
 that row's peak):
 
     python3 Testing/Bench/bench_mpi.py <MaterialDeformation.so> [--faces 1000000] [--ranks 1,2]
+        [--repeat R]   (R fresh jobs per row, interleaved; then each rank count's peak ratio)
 
 One row (what the driver runs): mpiexec -np N pvbatch bench_mpi.py <plugin.so> --row SOLVER FACES
 
@@ -69,24 +70,25 @@ for name, v in (('HWM', kb), ('Rank', c.GetLocalProcessId() if c else 0)):
     print("ROW " + json.dumps(info), flush=True)
 
 
-def driver(plugin, faces, ranks):
+def driver(plugin, faces, ranks, repeat):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "ORTE_", "PMI_"))}
     rows = []
-    for n in ranks:
-        for solver in ("Gather", "Distributed"):
-            cmd = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-np", str(n), "pvbatch",
-                   "--force-offscreen-rendering", os.path.abspath(__file__), os.path.abspath(plugin),
-                   "--row", solver, str(faces)]
-            load = os.getloadavg()[0]
-            r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=3600)
-            lines = [l for l in r.stdout.splitlines() if l.startswith("ROW ")]
-            if r.returncode != 0 or not lines:
-                sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
-                raise RuntimeError(f"np {n} {solver} failed ({r.returncode})")
-            info = json.loads(lines[-1][4:])
-            info.update(ranks=n, load=load)
-            rows.append(info)
-            print(f"np {n} {solver}: done", file=sys.stderr, flush=True)
+    # Repeats interleave (Gather, Distributed, Gather, ...): a rank's peak moves from job to job
+    # with where the allocator's per-thread arenas put an update's buffers.
+    for n, solver in [(n, solver) for _ in range(repeat) for n in ranks for solver in ("Gather", "Distributed")]:
+        cmd = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-np", str(n), "pvbatch",
+               "--force-offscreen-rendering", os.path.abspath(__file__), os.path.abspath(plugin),
+               "--row", solver, str(faces)]
+        load = os.getloadavg()[0]
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=3600)
+        lines = [l for l in r.stdout.splitlines() if l.startswith("ROW ")]
+        if r.returncode != 0 or not lines:
+            sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
+            raise RuntimeError(f"np {n} {solver} failed ({r.returncode})")
+        info = json.loads(lines[-1][4:])
+        info.update(ranks=n, load=load)
+        rows.append(info)
+        print(f"np {n} {solver}: done", file=sys.stderr, flush=True)
     print(f"{'ranks':>5} {'solver':>12} {'faces':>8} {'MUMPS':>5} {'prepare s':>9} {'update s':>8} "
           f"{'factorizations':>14}  peak RSS per rank (MB)   load before")
     for r in rows:
@@ -94,6 +96,15 @@ def driver(plugin, faces, ranks):
               f"{r['update']:>8.3f} {r['factorizations']:>14}  {' '.join(f'{m:.0f}' for m in r['hwm_mb']):<22}"
               f"   {r['load']:.2f}")
     print(f"load average after: {os.getloadavg()[0]:.2f} (1 min)")
+    for n in ranks:
+        gather = [r["hwm_mb"][0] for r in rows if r["ranks"] == n and r["solver"] == "Gather"]
+        dist = [max(r["hwm_mb"]) for r in rows if r["ranks"] == n and r["solver"] == "Distributed"]
+        if n > 1 and gather and dist:
+            ratios = [d / statistics.median(gather) for d in dist]
+            print(f"np {n}: largest Distributed rank {statistics.median(dist):.0f} MB (median of {len(dist)}, "
+                  f"{min(dist):.0f}-{max(dist):.0f}) / Gather's rank 0 {statistics.median(gather):.0f} MB "
+                  f"(median of {len(gather)}) = {statistics.median(ratios):.3f} "
+                  f"({min(ratios):.3f}-{max(ratios):.3f})")
 
 
 if __name__ == "__main__":
@@ -104,4 +115,5 @@ if __name__ == "__main__":
     else:
         faces = int(args[args.index("--faces") + 1]) if "--faces" in args else 1000000
         ranks = [int(x) for x in args[args.index("--ranks") + 1].split(",")] if "--ranks" in args else [1, 2]
-        driver(args[0], faces, ranks)
+        repeat = int(args[args.index("--repeat") + 1]) if "--repeat" in args else 1
+        driver(args[0], faces, ranks, repeat)

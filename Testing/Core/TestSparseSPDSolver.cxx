@@ -325,6 +325,24 @@ TEST_P(SolverTest, NumericRefactorizationChecksThePattern)
   EXPECT_FALSE(solver.factorizeNumeric(B));
   EXPECT_NE(solver.error().find("does not have the analyzed sparsity pattern"), std::string::npos) << solver.error();
   EXPECT_FALSE(solver.factorizeNumeric(grid_laplacian(rng, 5, 6).topLeftCorner(29, 29)));
+  // As many entries in every column, one of them in another row: another pattern too.
+  std::vector<Eigen::Triplet<double>> moved;
+  bool once = false;
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+  {
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+    {
+      const bool move = !once && it.row() > j && it.row() + 1 < A.rows() && A.coeff(it.row() + 1, j) == 0.0;
+      once = once || move;
+      moved.emplace_back(move ? it.row() + 1 : it.row(), j, it.value());
+    }
+  }
+  ASSERT_TRUE(once);
+  SparseMatrix D(A.rows(), A.cols());
+  D.setFromTriplets(moved.begin(), moved.end());
+  EXPECT_EQ(D.nonZeros(), A.nonZeros());
+  EXPECT_FALSE(solver.factorizeNumeric(D));
+  EXPECT_NE(solver.error().find("does not have the analyzed sparsity pattern"), std::string::npos) << solver.error();
   // Not positive definite, right pattern: rejected, and the analysis is still usable.
   SparseMatrix C = A;
   C.coeffRef(0, 0) = -100.0;
