@@ -228,6 +228,8 @@ int DeformState::Execute(vtkObject* self,
   int& numAnchors)
 {
   const int rank = controller->GetLocalProcessId();
+  // The previous execution's arrays, freed before this one allocates its own.
+  output->Initialize();
   // ---- rank 0's choice of solver (a rank that disagreed would wait in another collective)
   int distributed = steps.distributed ? 1 : 0;
   controller->Broadcast(&distributed, 1, 0);

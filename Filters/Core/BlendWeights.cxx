@@ -376,6 +376,17 @@ Report solve_blend_weights(const std::vector<DualEdge>& duals,
     {
       return report.fail(laplacian_error(c, numFields, S.solver.error()));
     }
+    // The Laplacian, and after the last field the factor, are done with: freed before the
+    // weights are built.
+    L = SparseMatrix();
+    if (c == numFields - 1)
+    {
+      if (counts)
+      {
+        counts->numericFactorizations += S.solver.numericFactorizationCount();
+      }
+      S.solver = SparseSPDSolver();
+    }
     Weights Wc = anchor_weights(numFaces, anchorOfFace, numAnchors, activeFace);
     for (int f = 0; f < numFaces; ++f)
     {
@@ -386,11 +397,6 @@ Report solve_blend_weights(const std::vector<DualEdge>& duals,
     }
     S.W.push_back(std::move(Wc));
   }
-  if (counts)
-  {
-    counts->numericFactorizations += S.solver.numericFactorizationCount();
-  }
-  S.solver = SparseSPDSolver();
   return report;
 }
 

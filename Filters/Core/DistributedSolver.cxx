@@ -2,6 +2,7 @@
 // the stubs at the end are built: no session changes anything and nothing is served.
 #include "DistributedSolver.h"
 
+#include "LargeBuffer.h"
 #include "Messages.h"
 #include "Ordering.h"
 #include "SolverBackend.h"
@@ -352,11 +353,16 @@ public:
     {
       position.push_back(static_cast<MUMPS_INT>(p + 1));
     }
+    // The ordering's and then MUMPS's analysis temporaries back to the system: the buffers that
+    // follow have other sizes and would not reuse them. At 1M faces on 2 ranks rank 0 peaked at
+    // 713-724 MB without these, 702-705 MB with them (README, Distributed solve).
+    release_free_memory();
     in.set_matrix(A, false, position.data());
     this->N = A.rows();
     announce(OpAnalyze, this->Key, 0);
     in.run(JobAnalyze);
     in.release_matrix();
+    release_free_memory();
     return mumps_error(in, "analysis");
   }
 

@@ -339,7 +339,13 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   const int numEnergy = static_cast<int>(this->EnergyFace.size());
   const int numBlocks = (numEnergy + Chunk - 1) / Chunk;
   const int numChunks = chunk_count(numBlocks, 32);
+  // Allocated here, not in the chunks' threads: a buffer from a worker thread's malloc arena
+  // is freed back to that arena, where this thread's allocations cannot reuse it.
   scratch.partial.resize(static_cast<size_t>(numChunks - 1));
+  for (Points& partial : scratch.partial)
+  {
+    partial.resize(numFree, 3);
+  }
   parallel_chunks(numBlocks,
     32,
     [&](int c, Eigen::Index firstBlock, Eigen::Index lastBlock)
@@ -348,16 +354,14 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
       target.setZero(numFree, 3);
       double* rhs = target.data();
       alignas(32) double rx[Chunk], ry[Chunk], rz[Chunk], logScale[Chunk];
+      EnergyBlock block;
       for (int e0 = static_cast<int>(firstBlock) * Chunk; e0 < std::min<Eigen::Index>(lastBlock * Chunk, numEnergy);
            e0 += Chunk)
       {
         const int count = std::min(Chunk, numEnergy - e0);
         logOf(this->EnergyFace.data() + e0, count, rx, ry, rz, logScale);
-        const double* g = this->Gradient.data() + e0;
-        const double* planes[6] = {
-          g, g + numEnergy, g + 2 * numEnergy, g + 3 * numEnergy, g + 4 * numEnergy, g + 5 * numEnergy
-        };
-        K.face_rhs(count, rx, ry, rz, logScale, planes, this->EnergyUnknown.data() + 3 * e0, rhs);
+        this->energy_block(e0, count, block);
+        K.face_rhs(count, rx, ry, rz, logScale, block.gradient, block.unknowns, rhs);
       }
     });
   double* rhs = scratch.rhs.data();
@@ -378,6 +382,14 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
         }
       });
   }
+  const bool distributed = !this->Solver.concurrentSolves();
+  if (distributed)
+  {
+    // A distributed solve (Mumps) takes far longer than allocating these buffers again; freed
+    // before the solve and the output the filter builds next, they do not add to rank 0's peak
+    // (README, Distributed solve).
+    scratch.partial = std::vector<Points>();
+  }
   // Minus the fixed points' columns of the normal matrix times their positions.
   for (Eigen::Index j = 0; j < this->LFixed.outerSize(); ++j)
   {
@@ -394,6 +406,10 @@ void MaterialDeformer::solve_positions_with(const LogOfFace& logOf,
   for (size_t i = 0; i < this->FreePoint.size(); ++i)
   {
     out.row(this->FreePoint[i]) = scratch.rhs.row(i);
+  }
+  if (distributed)
+  {
+    scratch.rhs = Points();
   }
   // Gauge: the component's lowest-numbered anchor keeps its rest centroid.
   for (const Gauge& g : this->Gauges)

@@ -5,6 +5,7 @@
 
 #include "Attachment.h"
 #include "BlendWeights.h"
+#include "RhsKernels.h"
 #include "Transforms.h"
 
 #include <cstdint>
@@ -192,6 +193,17 @@ private:
     SolveScratch& scratch) const;
   /// Fails naming the first point deform() wrote that is not finite.
   Report check_finite(const Points& out) const;
+  /// face_rhs's per-face inputs of the energy faces [e0, e0 + count), count <= FaceChunk:
+  /// pointers into Gradient and EnergyUnknown, or, if they are not stored, computed into the
+  /// block's own arrays.
+  struct EnergyBlock
+  {
+    const double* gradient[6];
+    const int* unknowns;
+    alignas(32) double computedGradient[6][kernels::FaceChunk];
+    int computedUnknowns[3 * kernels::FaceChunk];
+  };
+  void energy_block(int e0, int count, EnergyBlock& block) const;
 
   DeformProblem Problem;
   bool IsPrepared = false;
@@ -208,8 +220,12 @@ private:
   std::vector<double> EnergyWeight;        ///< planes (one per anchor) of the energy faces' weights
   std::vector<double> AxisEnergyWeight[3]; ///< the same per axis (anisotropic bending)
   std::vector<int> EnergyUnknown;          ///< per energy face, Unknown of its three points
-  std::vector<int> Unknown;                ///< #V: index among free points, or -1
-  std::vector<int> FreePoint;              ///< free point ids in unknown order
+  /// Whether Gradient and EnergyUnknown are stored (else energy_block() computes them per
+  /// update: with a distributed solver), and psi's unit in Gradient.
+  bool StoreEnergyPlanes = true;
+  double ShearUnit = 1.0;
+  std::vector<int> Unknown;   ///< #V: index among free points, or -1
+  std::vector<int> FreePoint; ///< free point ids in unknown order
   enum class Fix : char
   {
     Unused, ///< in no active face: keeps its rest position

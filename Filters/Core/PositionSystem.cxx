@@ -16,15 +16,41 @@ namespace mdcore
 {
 namespace
 {
+/// The divisor of the shear stiffness psi: its largest value over the energy faces (1 if none
+/// is positive). Positions do not change when psi is scaled (both sides of the normal
+/// equations scale); the scaled values keep the sums finite for stiffness near the largest
+/// double.
+double shear_unit(const DeformProblem& P, const std::vector<int>& energyFace)
+{
+  double largestShear = 0.0;
+  for (const int f : energyFace)
+  {
+    largestShear = std::max(largestShear, P.shear[f]);
+  }
+  return largestShear > 0.0 ? largestShear : 1.0;
+}
+
+/// Face f's rows g1, g2 of E+ = (E^T E)^-1 E^T, E = [b - a, c - a] at rest: the gradients of
+/// the hat functions of its points b and c.
+Eigen::Matrix<double, 2, 3> hat_gradient_rows(const DeformProblem& P, int f)
+{
+  Eigen::Matrix<double, 3, 2> E;
+  E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
+  E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
+  return (E.transpose() * E).inverse() * E.transpose();
+}
+
 // Step 2's normal matrix: per energy face, K = psi B B^T with B the hat-function gradients
-// of its points (rows of E+ and minus their sum). Returns the free-by-free lower triangle;
-// LFixed (if given) gets the free-by-fixed block, gradient (if given) the psi-scaled rows g1,
-// g2 of E+ as six planes of #energy faces (g1x, g1y, g1z, g2x, g2y, g2z).
+// of its points (rows of E+ and minus their sum), psi in units of shearUnit. Returns the
+// free-by-free lower triangle; LFixed (if given) gets the free-by-fixed block, gradient (if
+// given) the psi-scaled rows g1, g2 of E+ as six planes of #energy faces (g1x, g1y, g1z, g2x,
+// g2y, g2z).
 SparseMatrix assemble_normal_matrix(const DeformProblem& P,
   const std::vector<int>& energyFace,
   const std::vector<int>& unknown,
   int numFree,
   const std::vector<int>& fixedColumn,
+  double shearUnit,
   SparseMatrix* LFixed,
   std::vector<double>* gradient)
 {
@@ -33,14 +59,6 @@ SparseMatrix assemble_normal_matrix(const DeformProblem& P,
   {
     gradient->resize(6 * numEnergy);
   }
-  // Positions do not change when psi is scaled (both sides of the normal equations scale);
-  // dividing by the largest value keeps the sums finite for stiffness near the largest double.
-  double largestShear = 0.0;
-  for (const int f : energyFace)
-  {
-    largestShear = std::max(largestShear, P.shear[f]);
-  }
-  const double shearUnit = largestShear > 0.0 ? largestShear : 1.0;
   const auto pairs = [&](const auto& emit)
   {
     for (const int f : energyFace)
@@ -64,10 +82,7 @@ SparseMatrix assemble_normal_matrix(const DeformProblem& P,
     for (size_t e = 0; e < energyFace.size(); ++e)
     {
       const int f = energyFace[e];
-      Eigen::Matrix<double, 3, 2> E;
-      E.col(0) = (P.rest.row(P.faces(f, 1)) - P.rest.row(P.faces(f, 0))).transpose();
-      E.col(1) = (P.rest.row(P.faces(f, 2)) - P.rest.row(P.faces(f, 0))).transpose();
-      const Eigen::Matrix<double, 2, 3> pinv = (E.transpose() * E).inverse() * E.transpose();
+      const Eigen::Matrix<double, 2, 3> pinv = hat_gradient_rows(P, f);
       if (gradient)
       {
         // planes g1x, g1y, g1z, g2x, g2y, g2z
@@ -514,17 +529,33 @@ bool MaterialDeformer::assemble_position_system(Report& report)
   }
   const int numFree = static_cast<int>(this->FreePoint.size());
   this->LFixed.resize(numFree, static_cast<Eigen::Index>(this->FixedPoint.size()));
-  SparseMatrix L =
-    assemble_normal_matrix(P, this->EnergyFace, this->Unknown, numFree, fixedColumn, &this->LFixed, &this->Gradient);
-  this->EnergyUnknown.resize(3 * this->EnergyFace.size());
-  for (size_t e = 0; e < this->EnergyFace.size(); ++e)
+  this->Solver = SparseSPDSolver();
+  // A distributed solve (Mumps) takes far longer than computing the planes per update, and
+  // rank 0, which holds the gathered mesh, is the rank whose memory counts (README,
+  // Distributed solve): 60 MB at 1M faces.
+  this->StoreEnergyPlanes = this->Solver.concurrentSolves();
+  this->ShearUnit = shear_unit(P, this->EnergyFace);
+  this->Gradient.clear();
+  this->EnergyUnknown.clear();
+  SparseMatrix L = assemble_normal_matrix(P,
+    this->EnergyFace,
+    this->Unknown,
+    numFree,
+    fixedColumn,
+    this->ShearUnit,
+    &this->LFixed,
+    this->StoreEnergyPlanes ? &this->Gradient : nullptr);
+  if (this->StoreEnergyPlanes)
   {
-    for (int c = 0; c < 3; ++c)
+    this->EnergyUnknown.resize(3 * this->EnergyFace.size());
+    for (size_t e = 0; e < this->EnergyFace.size(); ++e)
     {
-      this->EnergyUnknown[3 * e + c] = this->Unknown[P.faces(this->EnergyFace[e], c)];
+      for (int c = 0; c < 3; ++c)
+      {
+        this->EnergyUnknown[3 * e + c] = this->Unknown[P.faces(this->EnergyFace[e], c)];
+      }
     }
   }
-  this->Solver = SparseSPDSolver();
   this->Scratch.rhs.resize(numFree, 3);
   if (numFree == 0)
   {
@@ -546,7 +577,50 @@ SparseMatrix MaterialDeformer::positionMatrix() const
     return SparseMatrix(
       static_cast<Eigen::Index>(this->FreePoint.size()), static_cast<Eigen::Index>(this->FreePoint.size()));
   }
-  return assemble_normal_matrix(
-    this->Problem, this->EnergyFace, this->Unknown, static_cast<int>(this->FreePoint.size()), {}, nullptr, nullptr);
+  return assemble_normal_matrix(this->Problem,
+    this->EnergyFace,
+    this->Unknown,
+    static_cast<int>(this->FreePoint.size()),
+    {},
+    this->ShearUnit,
+    nullptr,
+    nullptr);
+}
+
+void MaterialDeformer::energy_block(int e0, int count, EnergyBlock& block) const
+{
+  const int numEnergy = static_cast<int>(this->EnergyFace.size());
+  if (this->StoreEnergyPlanes)
+  {
+    for (int i = 0; i < 6; ++i)
+    {
+      block.gradient[i] = this->Gradient.data() + static_cast<size_t>(i) * numEnergy + e0;
+    }
+    block.unknowns = this->EnergyUnknown.data() + 3 * static_cast<size_t>(e0);
+    return;
+  }
+  // The same arithmetic as assemble_normal_matrix's planes: the same bits.
+  const DeformProblem& P = this->Problem;
+  for (int j = 0; j < count; ++j)
+  {
+    const int f = this->EnergyFace[static_cast<size_t>(e0 + j)];
+    const Eigen::Matrix<double, 2, 3> pinv = hat_gradient_rows(P, f);
+    for (int row = 0; row < 2; ++row)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        block.computedGradient[3 * row + c][j] = P.shear[f] / this->ShearUnit * pinv(row, c);
+      }
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      block.computedUnknowns[3 * j + c] = this->Unknown[P.faces(f, c)];
+    }
+  }
+  for (int i = 0; i < 6; ++i)
+  {
+    block.gradient[i] = block.computedGradient[i];
+  }
+  block.unknowns = block.computedUnknowns;
 }
 } // namespace mdcore

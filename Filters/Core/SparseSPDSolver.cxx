@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <utility>
+#include <vector>
 #include <string>
 
 namespace mdcore
@@ -280,8 +281,10 @@ void solve_refined_once(const SparseSPDSolver& solver, const SparseMatrix& A, Ei
 
 /// B <- A^-1 B by a single-precision factor, refined in double until the residual is at
 /// double precision's level: each column's residual within 64 u (|A| |x| + |b|) in the max
-/// norm. The residuals go to the solver in single precision, one double column at a time (at
-/// 1M faces and 2 anchors, 24 MB less than a double n by k residual and its single copy).
+/// norm. The solution x builds up in B's storage while b is kept as its nonzeros (a blend
+/// weight's right-hand side is nonzero only next to the anchors: at 1M faces and 2 anchors,
+/// 16 MB less than a dense copy). The residuals go to the solver in single precision, one
+/// double column at a time (24 MB less than a double n by k residual and its single copy).
 /// Stops when a step no longer halves the residual. Returns whether it got there; B is
 /// unchanged if not.
 bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, Eigen::MatrixXd& B)
@@ -301,8 +304,31 @@ bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, E
   }
   const double infNormA = rowSum.size() ? rowSum.maxCoeff() : 0.0;
   rowSum = Eigen::VectorXd();
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(B.rows(), B.cols());
+  std::vector<Eigen::Triplet<double>> nonzeros;
+  for (Eigen::Index c = 0; c < B.cols(); ++c)
+  {
+    for (Eigen::Index i = 0; i < B.rows(); ++i)
+    {
+      if (B(i, c) != 0.0)
+      {
+        nonzeros.emplace_back(static_cast<int>(i), static_cast<int>(c), B(i, c));
+      }
+    }
+  }
+  SparseMatrix b(B.rows(), B.cols());
+  b.setFromTriplets(nonzeros.begin(), nonzeros.end());
+  nonzeros = std::vector<Eigen::Triplet<double>>();
+  Eigen::VectorXd bNorm = Eigen::VectorXd::Zero(B.cols());
+  for (Eigen::Index c = 0; c < b.outerSize(); ++c)
+  {
+    for (SparseMatrix::InnerIterator it(b, c); it; ++it)
+    {
+      bNorm[c] = std::max(bNorm[c], std::abs(it.value()));
+    }
+  }
   Eigen::MatrixXf r = B.cast<float>();
+  Eigen::MatrixXd& x = B;
+  x.setZero();
   Eigen::VectorXd column;
   double previous = std::numeric_limits<double>::infinity();
   for (int step = 0;; ++step)
@@ -312,20 +338,24 @@ bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, E
     double worst = 0.0; // the largest residual relative to its column's tolerance
     for (Eigen::Index c = 0; c < B.cols(); ++c)
     {
-      column = B.col(c);
+      column.setZero(B.rows());
+      for (SparseMatrix::InnerIterator it(b, c); it; ++it)
+      {
+        column[it.row()] = it.value();
+      }
       column.noalias() -= Asym * x.col(c);
-      const double tolerance = 64.0 * std::numeric_limits<double>::epsilon() *
-                               (infNormA * x.col(c).cwiseAbs().maxCoeff() + B.col(c).cwiseAbs().maxCoeff());
+      const double tolerance =
+        64.0 * std::numeric_limits<double>::epsilon() * (infNormA * x.col(c).cwiseAbs().maxCoeff() + bNorm[c]);
       worst = std::max(worst, column.cwiseAbs().maxCoeff() / std::max(tolerance, std::numeric_limits<double>::min()));
       r.col(c) = column.cast<float>();
     }
     if (worst <= 1.0)
     {
-      B = std::move(x);
       return true;
     }
     if (!(worst < 0.5 * previous) || step == 30)
     {
+      B = Eigen::MatrixXd(b);
       return false;
     }
     previous = worst;
