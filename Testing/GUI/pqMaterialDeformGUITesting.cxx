@@ -109,13 +109,16 @@ void pqMaterialDeformGUITesting::snapshot()
     {
       main->resizeDocks({ static_cast<QDockWidget*>(dock) }, { 460 }, Qt::Horizontal);
     }
-    // ParaView 5.13 (Debian 13) pops up the floating Output Messages dock on the errors this
-    // session provokes on purpose (bad DragAnchor indices); 5.11 does not. Not part of the capture.
-    for (QDockWidget* floating : main->findChildren<QDockWidget*>())
+    // ParaView 5.13 (Debian 13) opens its floating Output Messages dock on every new message,
+    // also on the errors this session provokes on purpose (bad DragAnchor indices), and one can
+    // still arrive while the capture settles (a run had the dock reopen over the panel): the
+    // dock is kept off the screen from now on. 5.11 does not open it. Not part of the capture.
+    for (QDockWidget* messages : main->findChildren<QDockWidget*>())
     {
-      if (floating->isFloating() && floating->windowTitle() == QLatin1String("Output Messages"))
+      if (messages->windowTitle() == QLatin1String("Output Messages"))
       {
-        floating->hide();
+        messages->hide();
+        messages->setAttribute(Qt::WA_DontShowOnScreen, true);
       }
     }
     settle();
