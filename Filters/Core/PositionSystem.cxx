@@ -535,8 +535,8 @@ bool MaterialDeformer::assemble_position_system(Report& report)
   // Distributed solve): 60 MB at 1M faces.
   this->StoreEnergyPlanes = this->Solver.concurrentSolves();
   this->ShearUnit = shear_unit(P, this->EnergyFace);
-  this->Gradient.clear();
-  this->EnergyUnknown.clear();
+  this->Gradient = std::vector<double>(); // clear() would keep a previous preparation's memory
+  this->EnergyUnknown = std::vector<int>();
   SparseMatrix L = assemble_normal_matrix(P,
     this->EnergyFace,
     this->Unknown,

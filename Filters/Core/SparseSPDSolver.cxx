@@ -13,7 +13,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <utility>
-#include <vector>
 #include <string>
 
 namespace mdcore
@@ -304,28 +303,8 @@ bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, E
   }
   const double infNormA = rowSum.size() ? rowSum.maxCoeff() : 0.0;
   rowSum = Eigen::VectorXd();
-  std::vector<Eigen::Triplet<double>> nonzeros;
-  for (Eigen::Index c = 0; c < B.cols(); ++c)
-  {
-    for (Eigen::Index i = 0; i < B.rows(); ++i)
-    {
-      if (B(i, c) != 0.0)
-      {
-        nonzeros.emplace_back(static_cast<int>(i), static_cast<int>(c), B(i, c));
-      }
-    }
-  }
-  SparseMatrix b(B.rows(), B.cols());
-  b.setFromTriplets(nonzeros.begin(), nonzeros.end());
-  nonzeros = std::vector<Eigen::Triplet<double>>();
-  Eigen::VectorXd bNorm = Eigen::VectorXd::Zero(B.cols());
-  for (Eigen::Index c = 0; c < b.outerSize(); ++c)
-  {
-    for (SparseMatrix::InnerIterator it(b, c); it; ++it)
-    {
-      bNorm[c] = std::max(bNorm[c], std::abs(it.value()));
-    }
-  }
+  const SparseMatrix b = B.sparseView(); // exact zeros dropped, so B comes back exactly
+  const Eigen::VectorXd bNorm = B.cwiseAbs().colwise().maxCoeff().transpose();
   Eigen::MatrixXf r = B.cast<float>();
   Eigen::MatrixXd& x = B;
   x.setZero();
@@ -338,11 +317,7 @@ bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, E
     double worst = 0.0; // the largest residual relative to its column's tolerance
     for (Eigen::Index c = 0; c < B.cols(); ++c)
     {
-      column.setZero(B.rows());
-      for (SparseMatrix::InnerIterator it(b, c); it; ++it)
-      {
-        column[it.row()] = it.value();
-      }
+      column = b.col(c);
       column.noalias() -= Asym * x.col(c);
       const double tolerance =
         64.0 * std::numeric_limits<double>::epsilon() * (infNormA * x.col(c).cwiseAbs().maxCoeff() + bNorm[c]);
@@ -355,7 +330,7 @@ bool solve_refined_single(const SolverBackend& backend, const SparseMatrix& A, E
     }
     if (!(worst < 0.5 * previous) || step == 30)
     {
-      B = Eigen::MatrixXd(b);
+      B = b;
       return false;
     }
     previous = worst;
